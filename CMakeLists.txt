@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(raio VERSION 0.1.0 DESCRIPTION "Hybrid stream ray tracer: Vulkan compute and CPU" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RAIO_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(RAIO_BUILD_TESTS "Build the test suite" ON)
+option(RAIO_BUILD_VIEWER "Build raio-view (needs GLFW)" ON)
+option(RAIO_BUILD_BENCH "Build the Embree comparison benchmark" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Portable x86-64 by default; both backends must round alike, so no contraction, no fast-math.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
+if(RAIO_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+find_package(glm CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's OpenImageIO config names /usr/include/opencv4, which its package does not ship;
+# CMake refuses a missing interface include directory, so drop it (see shared TOOLCHAIN.md).
+foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
+  if(dirs)
+    list(FILTER dirs EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
+  endif()
+endforeach()
+
+add_subdirectory(kernels)
+add_subdirectory(engine)
+add_subdirectory(cpu)
+add_subdirectory(scenes)
+add_subdirectory(apps)
+if(RAIO_BUILD_BENCH)
+  add_subdirectory(tools)
+endif()
+if(RAIO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,8 @@
+file(GLOB RAIO_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(raio ${RAIO_APP_SOURCES})
+target_link_libraries(raio PRIVATE raio_engine raio_cpu raio_scenes CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(TARGET raio_vulkan)
+  target_link_libraries(raio PRIVATE raio_vulkan)
+  target_compile_definitions(raio PRIVATE RAIO_HAS_VULKAN=1)
+endif()
+target_compile_definitions(raio PRIVATE RAIO_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,51 @@
+// The frames Raio renders, as frame graphs: the full chain (raygen -> intersect -> shade ->
+// occlude, repeated per mirror bounce) and the paper's reduced tests (F5/F6 fills, F7 ray
+// directions). Every executor runs these graphs; none has a special path for a test.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "frame_graph.h"
+
+namespace raio {
+
+enum class FrameKind {
+  render,          // F8, F9 and every glTF scene
+  fill_x,          // F5
+  fill_y,          // F6
+  ray_direction,   // F7
+};
+
+struct FramePlanOptions {
+  FrameKind kind = FrameKind::render;
+  std::size_t tile_pixels = 0;
+  std::uint32_t light_count = 0;
+  std::uint32_t bounces = 0;  // mirror bounces after the camera ray; 0 when nothing reflects
+  bool aov = false;
+  bool bvh = false;
+  bool normals = false;
+  std::size_t triangles = 0;
+  std::size_t nodes = 0;
+  std::size_t materials = 0;
+};
+
+// Buffer ids of the standard graph, kNoBuffer where the frame has no such buffer.
+struct RenderGraph {
+  FrameGraph graph;
+  FramePlanOptions options;
+  BufferId triangles = kNoBuffer;
+  BufferId nodes = kNoBuffer;
+  BufferId normals = kNoBuffer;
+  BufferId materials = kNoBuffer;
+  BufferId lights = kNoBuffer;
+  BufferId film = kNoBuffer;  // vec4 per tile pixel: radiance summed over samples
+  BufferId aov = kNoBuffer;   // AovItem per tile pixel
+  BufferId rays[2] = {kNoBuffer, kNoBuffer};  // ping-pong ray queues (counted)
+  BufferId hits = kNoBuffer;
+  BufferId shadows = kNoBuffer;  // light_count slots per ray
+};
+
+// Builds and compiles the graph.
+RenderGraph build_frame_graph(const FramePlanOptions& options);
+
+}  // namespace raio

@@ -1,0 +1,151 @@
+// Closest-hit and any-hit queries over the scene: the brute-force triangle list (the paper's
+// method, kept for tiny scenes and as the oracle of every BVH test) and the flattened BVH.
+#ifndef RAIO_TRAVERSE_H
+#define RAIO_TRAVERSE_H
+#include "box_intersect.h"
+#include "layout.h"
+#include "scene_access.h"
+#include "triangle_intersect.h"
+
+RAIO_NAMESPACE_BEGIN
+
+RAIO_CONST float RAIO_FAR = 3.0e38f;
+// Traversal stack; the builder bounds tree depth below this (see engine/bvh_build.cpp).
+RAIO_CONST int RAIO_BVH_STACK = 64;
+
+RAIO_FN bool intersect_one(RAIO_IN(Triangle) tri, RAIO_IN(WatertightRay) wr, vec3 org, vec3 dir,
+                           float tmax, bool mt_epsilon, RAIO_OUT(vec3) tuv) {
+  if (mt_epsilon) return intersect_mt_epsilon(org, dir, tri.v0, tri.v1, tri.v2, tmax, tuv);
+  return intersect_watertight(wr, org, tri.v0, tri.v1, tri.v2, tmax, tuv);
+}
+
+// hit.t must hold the current tmax on entry; it is lowered on every closer hit.
+RAIO_FN void list_closest(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 dir,
+                          RAIO_IN(WatertightRay) wr, bool mt_epsilon, RAIO_INOUT(HitItem) hit) {
+  for (uint i = first; i < first + count; ++i) {
+    vec3 tuv;
+    if (intersect_one(RAIO_TRIANGLE(i), wr, org, dir, hit.t, mt_epsilon, tuv)) {
+      hit.t = tuv.x;
+      hit.u = tuv.y;
+      hit.v = tuv.z;
+      hit.prim = i;
+    }
+  }
+}
+
+RAIO_FN bool list_any(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 dir,
+                      RAIO_IN(WatertightRay) wr, bool mt_epsilon, float tmax) {
+  for (uint i = first; i < first + count; ++i) {
+    vec3 tuv;
+    if (intersect_one(RAIO_TRIANGLE(i), wr, org, dir, tmax, mt_epsilon, tuv)) return true;
+  }
+  return false;
+}
+
+RAIO_FN vec3 safe_inverse(vec3 d) {
+  // Keep the sign of zero components so the slab test sees +-inf, never NaN from 0 * inf
+  // unless the origin lies exactly on the slab plane (where either answer is conservative).
+  return vec3(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+}
+
+// Node convention: interior nodes have count == 0 and children at child_or_first and
+// child_or_first + 1; leaves hold triangles [child_or_first, child_or_first + count).
+RAIO_FN void bvh_closest(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(WatertightRay) wr,
+                         bool mt_epsilon, RAIO_INOUT(HitItem) hit) {
+  vec3 inv = safe_inverse(dir);
+  uint stack[RAIO_BVH_STACK];
+  int sp = 0;
+  uint node = 0u;
+  if (intersect_box(org, inv, RAIO_NODE(0).bmin, RAIO_NODE(0).bmax, hit.t) < 0.0f) return;
+  while (true) {
+    BvhNode n = RAIO_NODE(node);
+    if (n.count > 0u) {
+      list_closest(RAIO_SCENE_ARGS n.child_or_first, n.count, org, dir, wr, mt_epsilon, hit);
+    } else {
+      uint l = n.child_or_first;
+      uint r = l + 1u;
+      float tl = intersect_box(org, inv, RAIO_NODE(l).bmin, RAIO_NODE(l).bmax, hit.t);
+      float tr = intersect_box(org, inv, RAIO_NODE(r).bmin, RAIO_NODE(r).bmax, hit.t);
+      if (tl >= 0.0f && tr >= 0.0f) {
+        // Near child first; the far one waits on the stack.
+        uint near_node = (tl <= tr) ? l : r;
+        uint far_node = (tl <= tr) ? r : l;
+        stack[sp] = far_node;
+        ++sp;
+        node = near_node;
+        continue;
+      }
+      if (tl >= 0.0f) {
+        node = l;
+        continue;
+      }
+      if (tr >= 0.0f) {
+        node = r;
+        continue;
+      }
+    }
+    // Pop, skipping nodes now farther than the closest hit.
+    bool found = false;
+    while (sp > 0) {
+      --sp;
+      uint cand = stack[sp];
+      if (intersect_box(org, inv, RAIO_NODE(cand).bmin, RAIO_NODE(cand).bmax, hit.t) >= 0.0f) {
+        node = cand;
+        found = true;
+        break;
+      }
+    }
+    if (!found) return;
+  }
+}
+
+RAIO_FN bool bvh_any(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(WatertightRay) wr,
+                     bool mt_epsilon, float tmax) {
+  vec3 inv = safe_inverse(dir);
+  uint stack[RAIO_BVH_STACK];
+  int sp = 0;
+  stack[sp] = 0u;
+  ++sp;
+  while (sp > 0) {
+    --sp;
+    BvhNode n = RAIO_NODE(stack[sp]);
+    if (intersect_box(org, inv, n.bmin, n.bmax, tmax) < 0.0f) continue;
+    if (n.count > 0u) {
+      if (list_any(RAIO_SCENE_ARGS n.child_or_first, n.count, org, dir, wr, mt_epsilon, tmax))
+        return true;
+    } else {
+      stack[sp] = n.child_or_first;
+      ++sp;
+      stack[sp] = n.child_or_first + 1u;
+      ++sp;
+    }
+  }
+  return false;
+}
+
+// The two queries every backend asks, choosing the method from FrameParams.flags.
+RAIO_FN HitItem trace_closest(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, vec3 org, vec3 dir,
+                              float tmax) {
+  HitItem hit;
+  hit.t = tmax;
+  hit.u = 0.0f;
+  hit.v = 0.0f;
+  hit.prim = RAIO_NO_HIT;
+  WatertightRay wr = watertight_setup(dir);
+  bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
+  if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u)
+    bvh_closest(RAIO_SCENE_ARGS org, dir, wr, mt, hit);
+  else
+    list_closest(RAIO_SCENE_ARGS 0u, fp.triangle_count, org, dir, wr, mt, hit);
+  return hit;
+}
+
+RAIO_FN bool trace_any(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, vec3 org, vec3 dir, float tmax) {
+  WatertightRay wr = watertight_setup(dir);
+  bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
+  if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u) return bvh_any(RAIO_SCENE_ARGS org, dir, wr, mt, tmax);
+  return list_any(RAIO_SCENE_ARGS 0u, fp.triangle_count, org, dir, wr, mt, tmax);
+}
+
+RAIO_NAMESPACE_END
+#endif

@@ -1,0 +1,10 @@
+# Writes every scene file as a raw string literal keyed by its base name (paper_f9 -> "f9").
+set(body "#include <map>\n#include <string>\n#include <string_view>\nnamespace raio {\nconst std::map<std::string, std::string_view>& builtin_scene_texts() {\n  static const std::map<std::string, std::string_view> m = {\n")
+foreach(f ${FILES})
+  get_filename_component(name ${f} NAME_WE)
+  string(REPLACE "paper_" "" key ${name})
+  file(READ ${f} text)
+  string(APPEND body "    {\"${key}\", R\"raio_scene(${text})raio_scene\"},\n")
+endforeach()
+string(APPEND body "  };\n  return m;\n}\n}  // namespace raio\n")
+file(WRITE ${OUT} "${body}")

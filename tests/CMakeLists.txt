@@ -1,0 +1,25 @@
+# One executable per tests/test_*.cpp, each test registered with CTest (gtest_discover_tests).
+# tests/support/ holds generators shared by several tests (meshes, glTF writers).
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+file(GLOB RAIO_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(raio_test_support STATIC ${RAIO_TEST_SUPPORT})
+target_include_directories(raio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu GTest::gtest nlohmann_json::nlohmann_json)
+target_compile_definitions(raio_test_support PUBLIC
+  RAIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  RAIO_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  RAIO_EXE="$<TARGET_FILE:raio>")
+
+file(GLOB RAIO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${RAIO_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE raio_test_support GTest::gtest_main)
+  if(TARGET raio_vulkan)
+    target_link_libraries(${name} PRIVATE raio_vulkan)
+  endif()
+  add_dependencies(${name} raio)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endforeach()
