@@ -8,6 +8,7 @@ add_custom_command(
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenes.cmake
   DEPENDS ${RAIO_EMBEDDED_SCENES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenes.cmake
   VERBATIM)
-add_library(raio_scenes STATIC ${gen} ${CMAKE_CURRENT_SOURCE_DIR}/builtin_scenes.cpp)
-target_include_directories(raio_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+file(GLOB RAIO_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(raio_scenes STATIC ${gen} ${RAIO_SCENE_SOURCES})
+target_include_directories(raio_scenes PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raio_scenes PUBLIC raio_engine)
