@@ -19,12 +19,25 @@ RAIO_FN bool intersect_one(RAIO_IN(Triangle) tri, RAIO_IN(WatertightRay) wr, vec
   return intersect_watertight(wr, org, tri.v0, tri.v1, tri.v2, tmax, tuv);
 }
 
+// The closest hit is the smallest t, ties (coincident triangles, a ray through a shared edge)
+// going to the lowest Triangle.id. The result is then a property of the scene, not of the
+// order a method visits triangles in, so the list and the BVH return the same hit.
+// Triangles are tested against a bound a little above hit.t so that one at exactly hit.t is
+// not rejected by the test's own (rounded) early-out; the exact comparison follows.
+RAIO_CONST float RAIO_TIE_MARGIN = 1.0000010f;  // 1 + 2^-20, far above the test's rounding
+
+RAIO_FN bool closer_hit(RAIO_SCENE_PARAMS float t, uint i, RAIO_IN(HitItem) hit) {
+  if (t < hit.t) return true;
+  return t == hit.t && hit.prim != RAIO_NO_HIT && RAIO_TRIANGLE(i).id < RAIO_TRIANGLE(hit.prim).id;
+}
+
 // hit.t must hold the current tmax on entry; it is lowered on every closer hit.
 RAIO_FN void list_closest(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 dir,
                           RAIO_IN(WatertightRay) wr, bool mt_epsilon, RAIO_INOUT(HitItem) hit) {
   for (uint i = first; i < first + count; ++i) {
     vec3 tuv;
-    if (intersect_one(RAIO_TRIANGLE(i), wr, org, dir, hit.t, mt_epsilon, tuv)) {
+    if (intersect_one(RAIO_TRIANGLE(i), wr, org, dir, hit.t * RAIO_TIE_MARGIN, mt_epsilon, tuv) &&
+        closer_hit(RAIO_SCENE_ARGS tuv.x, i, hit)) {
       hit.t = tuv.x;
       hit.u = tuv.y;
       hit.v = tuv.z;
@@ -42,11 +55,19 @@ RAIO_FN bool list_any(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 d
   return false;
 }
 
-RAIO_FN vec3 safe_inverse(vec3 d) {
-  // Keep the sign of zero components so the slab test sees +-inf, never NaN from 0 * inf
-  // unless the origin lies exactly on the slab plane (where either answer is conservative).
-  return vec3(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+// Below this a direction component's reciprocal would overflow to inf (or the component is
+// zero), and (bmin - org) * inf is NaN when the origin lies on the slab plane. A finite stand-in
+// of the right sign gives 0 there instead (the plane counts as inside: conservative) and
+// changes slab distances only beyond 1e37 / |bmin - org|, far past any scene.
+RAIO_CONST float RAIO_TINY_DIR = 1.0e-37f;
+RAIO_CONST float RAIO_HUGE_INV = 1.0e37f;
+
+RAIO_FN float safe_rcp(float d) {
+  if (abs(d) >= RAIO_TINY_DIR) return 1.0f / d;
+  return (d >= 0.0f) ? RAIO_HUGE_INV : -RAIO_HUGE_INV;
 }
+
+RAIO_FN vec3 safe_inverse(vec3 d) { return vec3(safe_rcp(d.x), safe_rcp(d.y), safe_rcp(d.z)); }
 
 // Node convention: interior nodes have count == 0 and children at child_or_first and
 // child_or_first + 1; leaves hold triangles [child_or_first, child_or_first + count).
