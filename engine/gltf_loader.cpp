@@ -1,0 +1,206 @@
+// Entry points of the glTF loader: read the file, tell .glb from .gltf, check what tinygltf
+// does not (GLB framing, JSON syntax with a position, required extensions), run tinygltf,
+// and turn every failure into a one-line raio::Error naming the file.
+#include "gltf_loader.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "error.h"
+#include "gltf_internal.h"
+
+namespace raio {
+
+namespace {
+
+using gltf::fail;
+
+// Extensions whose absence would change the picture; anything else marked required is an
+// error, since ignoring it would render the wrong thing silently.
+constexpr std::array<const char*, 1> supported_required = {"KHR_lights_punctual"};
+
+// tinygltf's messages end lines with '\n' and may hold several; the CLI prints one line.
+std::string one_line(const std::string& text) {
+  std::string out;
+  bool pending = false;
+  for (char ch : text) {
+    if (ch == '\n' || ch == '\r') {
+      pending = !out.empty();
+      continue;
+    }
+    if (pending) out += "; ";
+    pending = false;
+    out += ch;
+  }
+  return out;
+}
+
+void add_warnings(const std::string& text, std::vector<std::string>& out) {
+  std::string line;
+  for (char ch : text + "\n") {
+    if (ch == '\n' || ch == '\r') {
+      if (!line.empty()) out.push_back(line);
+      line.clear();
+    } else {
+      line += ch;
+    }
+  }
+}
+
+// nlohmann reports the line and column of a syntax error; tinygltf does not.
+void check_json(std::string_view text) {
+  if (nlohmann::json::accept(text)) {
+    // accept() says nothing about the top level; glTF needs an object there.
+    std::size_t i = text.find_first_not_of(" \t\r\n");
+    if (i == std::string_view::npos || text[i] != '{')
+      fail("malformed JSON: the top level is not an object");
+    return;
+  }
+  try {
+    const nlohmann::json parsed = nlohmann::json::parse(text);
+    (void)parsed;
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    // "[json.exception.parse_error.101] parse error at line 1, column 2: ..." -> keep the rest.
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    fail("malformed JSON: " + one_line(what));
+  }
+  fail("malformed JSON");
+}
+
+std::uint32_t le32(const unsigned char* p) {
+  return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+         std::uint32_t(p[3]) << 24;
+}
+
+// GLB framing per glTF 2.0 section 4.4: a 12-byte header, then a JSON chunk first.
+void check_glb(const std::vector<unsigned char>& bytes) {
+  if (bytes.size() < 20)
+    fail("truncated GLB: " + std::to_string(bytes.size()) +
+         " bytes, less than a header and one chunk header");
+  const std::uint32_t version = le32(&bytes[4]);
+  const std::uint32_t length = le32(&bytes[8]);
+  if (version != 2) fail("GLB version " + std::to_string(version) + " is not supported (need 2)");
+  if (length > bytes.size())
+    fail("truncated GLB: header says " + std::to_string(length) + " bytes, file has " +
+         std::to_string(bytes.size()));
+  const std::uint32_t json_len = le32(&bytes[12]);
+  if (std::memcmp(&bytes[16], "JSON", 4) != 0) fail("malformed GLB: first chunk is not JSON");
+  if (std::uint64_t(json_len) + 20 > length)
+    fail("truncated GLB: JSON chunk of " + std::to_string(json_len) + " bytes runs past the end");
+  std::size_t at = 20 + std::size_t(json_len);
+  at = (at + 3) & ~std::size_t{3};
+  if (at + 8 <= length) {
+    const std::uint32_t bin_len = le32(&bytes[at]);
+    if (std::uint64_t(at) + 8 + bin_len > length)
+      fail("truncated GLB: BIN chunk of " + std::to_string(bin_len) + " bytes runs past the end");
+  }
+  check_json(std::string_view(reinterpret_cast<const char*>(&bytes[20]), json_len));
+}
+
+// Images are never decoded: textures are unsupported, and decoding costs time and can fail.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
+  return true;
+}
+
+void check_extensions(const tinygltf::Model& model) {
+  for (const std::string& ext : model.extensionsRequired) {
+    if (std::none_of(supported_required.begin(), supported_required.end(),
+                     [&](const char* s) { return ext == s; }))
+      fail("requires extension " + ext + ", which is not supported");
+  }
+}
+
+Scene finish(bool ok, const std::string& err, const std::string& warn,
+             const tinygltf::Model& model, const std::string& where) {
+  if (!ok) fail("invalid glTF: " + (err.empty() ? std::string("tinygltf failed") : one_line(err)));
+  check_extensions(model);
+  Scene scene;
+  scene.source = where;
+  add_warnings(warn, scene.warnings);
+  gltf::build_scene(model, scene);
+  return scene;
+}
+
+Scene parse_text(std::string_view text, const std::string& where,
+                 const std::filesystem::path& base_dir) {
+  check_json(text);
+  if (text.size() > std::numeric_limits<unsigned int>::max()) fail("file too large (over 4 GiB)");
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(skip_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
+                                             static_cast<unsigned int>(text.size()),
+                                             base_dir.string());
+  return finish(ok, err, warn, model, where);
+}
+
+Scene parse_glb(const std::vector<unsigned char>& bytes, const std::string& where,
+                const std::filesystem::path& base_dir) {
+  check_glb(bytes);
+  if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail("file too large (over 4 GiB)");
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(skip_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                              static_cast<unsigned int>(bytes.size()),
+                                              base_dir.string());
+  return finish(ok, err, warn, model, where);
+}
+
+std::vector<unsigned char> read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail("file not found");
+  if (std::filesystem::is_directory(path, ec)) fail("is a directory, not a glTF file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot open file for reading");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  if (in.bad()) fail("read error");
+  return bytes;
+}
+
+}  // namespace
+
+Scene load_gltf_file(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  try {
+    const std::vector<unsigned char> bytes = read_file(path);
+    const std::filesystem::path base = path.parent_path();
+    if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)
+      return parse_glb(bytes, where, base);
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".glb") fail("not a GLB file (no 'glTF' magic at the start)");
+    if (bytes.empty()) fail("empty file");
+    return parse_text(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                      where, base);
+  } catch (const gltf::Problem& p) {
+    throw Error(where, p.what());
+  } catch (const std::bad_alloc&) {
+    throw Error(where, "out of memory while loading");
+  }
+}
+
+Scene load_gltf_text(std::string_view json_text, const std::string& name,
+                     const std::filesystem::path& base_dir) {
+  try {
+    return parse_text(json_text, name, base_dir);
+  } catch (const gltf::Problem& p) {
+    throw Error(name, p.what());
+  } catch (const std::bad_alloc&) {
+    throw Error(name, "out of memory while loading");
+  }
+}
+
+}  // namespace raio
