@@ -17,6 +17,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Portable x86-64 by default; both backends must round alike, so no contraction, no fast-math.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
+# GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string` (GCC bug
+# 105329); it would fail -Werror builds on code that is correct.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(RAIO_WERROR)
   add_compile_options(-Werror)
 endif()

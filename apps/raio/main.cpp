@@ -1,0 +1,40 @@
+// raio: the command-line front end. Library code throws raio::Error; only here is it printed,
+// as one line, with a non-zero exit.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/error.h"
+#include "info_command.h"
+#include "render_command.h"
+#if __has_include("profile_command.h")
+#include "profile_command.h"
+#define RAIO_HAS_PROFILE 1
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"Raio: a hybrid stream ray tracer (Vulkan compute and multithreaded CPU)", "raio"};
+  app.set_version_flag("--version", std::string("raio ") + RAIO_VERSION);
+  app.require_subcommand(1);
+  raio::app::add_render_command(app);
+  raio::app::add_info_command(app);
+#ifdef RAIO_HAS_PROFILE
+  raio::app::add_profile_command(app);
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const raio::Error& e) {
+    std::fprintf(stderr, "raio: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "raio: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "raio: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,148 @@
+#include "render_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "backend_choice.h"
+#include "engine/error.h"
+#include "engine/image_io.h"
+#include "engine/renderer.h"
+#include "engine/stats_json.h"
+#include "progress.h"
+#include "scene_source.h"
+
+namespace raio::app {
+namespace {
+
+struct RenderOptions {
+  std::string scene = kDefaultScene;
+  std::string output = "raio.png";
+  RenderSettings settings;
+  BackendRequest backend;
+  std::string intersect = "watertight";
+  std::string accel = "auto";
+  std::string stats;
+  std::vector<std::string> aov;
+  std::string print_graph;  // "", text or dot
+  bool quiet = false;
+};
+
+void check_writable_file(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!std::filesystem::is_directory(dir)) throw Error(path, "folder '" + dir.string() + "' does not exist");
+}
+
+std::string stage_summary(const FrameStats& s) {
+  std::string out;
+  char buf[96];
+  for (const auto& st : s.stages) {
+    std::snprintf(buf, sizeof buf, "%s%s %.2f ms", out.empty() ? "" : ", ", st.name.c_str(), st.ms);
+    out += buf;
+  }
+  return out;
+}
+
+void run(const RenderOptions& o) {
+  RenderSettings s = o.settings;
+  if (o.intersect == "watertight")
+    s.method = IntersectMethod::watertight;
+  else if (o.intersect == "mt-epsilon")
+    s.method = IntersectMethod::mt_epsilon;
+  else
+    throw Error("--intersect", "unknown method '" + o.intersect + "' (watertight, mt-epsilon)");
+  if (o.accel == "auto")
+    s.accel = Accel::auto_select;
+  else if (o.accel == "bvh")
+    s.accel = Accel::bvh;
+  else if (o.accel == "list")
+    s.accel = Accel::list;
+  else
+    throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
+  s.aov = !o.aov.empty();
+  validate(s);
+  // Everything that can fail cheaply fails before the render starts.
+  check_output_path(o.output, o.aov);
+  if (!o.stats.empty()) check_writable_file(o.stats);
+  Scene scene = load_scene_spec(o.scene);
+  if (!o.quiet)
+    for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
+  if (!o.quiet && (scene.dropped_degenerate || scene.dropped_nonfinite))
+    std::fprintf(stderr, "raio: warning: %s: dropped %zu zero-area and %zu non-finite triangles\n",
+                 scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
+  RenderJob job = make_render_job(scene, s);
+  if (!o.quiet)
+    for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
+  if (!o.print_graph.empty()) {
+    const std::size_t tile = std::min<std::size_t>(std::size_t(s.width) * s.height, 1u << 20);
+    RenderGraph g = graph_for(job, tile);
+    std::cout << (o.print_graph == "dot" ? g.graph.to_graphviz() : g.graph.to_text());
+  }
+
+  BackendChoice choice = choose_backend(o.backend);
+  if (!o.quiet && !choice.reason.empty())
+    std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
+  choice.backend->load_scene(job.prepared);
+  Progress progress("rendering", !o.quiet);
+  RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); });
+  progress.finish();
+  if (o.backend.validation && validation_messages() > 0)
+    throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
+
+  write_image(o.output, result, o.aov);
+  if (!o.stats.empty()) {
+    nlohmann::json j = stats_json(job, result);
+    if (job.prepared.uses_bvh) j["bvh"]["build_ms"] = job.prepared.bvh.build_ms;
+    const std::string tmp = o.stats + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << j.dump(2) << "\n";
+      if (!f) throw Error(o.stats, "cannot write the stats file");
+    }
+    std::rename(tmp.c_str(), o.stats.c_str());
+  }
+  const FrameStats& st = result.stats;
+  if (!o.quiet)
+    std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                st.backend.c_str(), st.device.c_str(), s.width, s.height, s.spp, job.triangles,
+                job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
+                o.output.c_str());
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a glTF 2.0 scene (or a built-in one) to PNG or EXR");
+  cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")->capture_default_str();
+  cmd->add_option("--width", o->settings.width, "Image width in pixels")->capture_default_str();
+  cmd->add_option("--height", o->settings.height, "Image height in pixels")->capture_default_str();
+  cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
+      ->capture_default_str();
+  cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all)")->capture_default_str();
+  cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
+  cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
+  cmd->add_flag("--validation", o->backend.validation, "Enable Vulkan validation; fail on any message");
+  cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->settings.seed, "Seed of the per-pixel sample sequence")->capture_default_str();
+  cmd->add_option("--intersect", o->intersect, "watertight or mt-epsilon (the paper's method)")->capture_default_str();
+  cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str();
+  cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON");
+  cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(',');
+  cmd->add_option("--ambient", o->settings.ambient.x, "Ambient light of the paper's model (grey level)")
+      ->each([o](const std::string&) { o->settings.ambient = glm::vec3(o->settings.ambient.x); });
+  cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
+      ->expected(0, 1)
+      ->default_str("text")
+      ->check(CLI::IsMember({"text", "dot", ""}));
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress, notes or summary");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace raio::app

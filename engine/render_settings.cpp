@@ -1,0 +1,24 @@
+#include "render_settings.h"
+
+#include <string>
+
+#include "error.h"
+
+namespace raio {
+
+void validate(const RenderSettings& s) {
+  auto side = [](const char* flag, std::uint32_t v) {
+    if (v == 0 || v > kMaxImageSide)
+      throw Error(flag, std::to_string(v) + " is out of range (1.." + std::to_string(kMaxImageSide) + ")");
+  };
+  side("--width", s.width);
+  side("--height", s.height);
+  if (std::uint64_t(s.width) * s.height > (1ull << 28))
+    throw Error("--width x --height", "more than 2^28 pixels");
+  if (s.spp == 0 || s.spp > kMaxSpp)
+    throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
+  if (s.depth > kMaxDepth)
+    throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
+}
+
+}  // namespace raio

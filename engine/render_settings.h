@@ -1,0 +1,34 @@
+// What a user chooses for one render, validated in one place for every front end.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "frame_plan.h"
+#include "prepared_scene.h"
+
+namespace raio {
+
+struct RenderSettings {
+  std::uint32_t width = 512;
+  std::uint32_t height = 512;
+  std::uint32_t spp = 1;
+  std::uint32_t depth = 4;  // mirror bounces after the camera ray
+  std::uint32_t seed = 0;
+  int camera = -1;  // index into Scene::cameras; -1: the first, or auto-framing if none
+  IntersectMethod method = IntersectMethod::watertight;
+  Accel accel = Accel::auto_select;
+  FrameKind kind = FrameKind::render;
+  bool aov = false;
+  glm::vec3 ambient{0.0f};        // the paper's ambient light; 0 by default
+  std::size_t max_tile_pixels = 0;  // 0: the backend's limit, capped at 1 Mi pixels
+};
+
+// Throws raio::Error naming the offending setting (where = "--width" etc).
+void validate(const RenderSettings& s);
+
+inline constexpr std::uint32_t kMaxImageSide = 32768;
+inline constexpr std::uint32_t kMaxSpp = 1u << 20;
+inline constexpr std::uint32_t kMaxDepth = 64;
+
+}  // namespace raio

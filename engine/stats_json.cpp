@@ -1,0 +1,33 @@
+#include "stats_json.h"
+
+namespace raio {
+
+nlohmann::json stats_json(const RenderJob& job, const RenderResult& r) {
+  const FrameStats& s = r.stats;
+  nlohmann::json j;
+  j["backend"] = s.backend;
+  j["device"] = s.device;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["spp"] = job.settings.spp;
+  j["frame_ms"] = s.frame_ms;
+  j["mrays_per_s"] = s.mrays_per_s();
+  j["tiles"] = s.tiles;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& st : s.stages) stages.push_back({{"name", st.name}, {"ms", st.ms}, {"items", st.items}, {"bytes", st.bytes}});
+  j["stages"] = stages;
+  nlohmann::json passes = nlohmann::json::array();
+  for (const auto& p : s.passes)
+    passes.push_back({{"name", p.pass}, {"stage", p.stage}, {"ms", p.ms}, {"items", p.items}, {"bytes", p.bytes}});
+  j["passes"] = passes;
+  j["rays"] = {{"primary", s.primary_rays}, {"shadow", s.shadow_rays}, {"reflection", s.reflection_rays}};
+  j["triangles"] = job.triangles;
+  j["accel"] = job.prepared.uses_bvh ? "bvh" : "list";
+  if (job.prepared.uses_bvh)
+    j["bvh"] = {{"build_ms", job.prepared.bvh.build_ms}, {"nodes", job.prepared.bvh.nodes},
+                {"leaves", job.prepared.bvh.leaves}, {"depth", job.prepared.bvh.depth},
+                {"sah_cost", job.prepared.bvh.sah_cost}};
+  return j;
+}
+
+}  // namespace raio

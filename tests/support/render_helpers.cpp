@@ -1,0 +1,36 @@
+#include "render_helpers.h"
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+
+namespace raio::test {
+
+RenderResult render_with(const Scene& scene, Backend& backend, const RenderSettings& settings) {
+  RenderJob job = make_render_job(scene, settings);
+  backend.load_scene(job.prepared);
+  return render_frame(job, backend);
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("raio-test-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+CommandResult run_raio(const std::string& args) {
+  CommandResult r;
+  const std::string cmd = std::string(RAIO_EXE) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+}  // namespace raio::test
