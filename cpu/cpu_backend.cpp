@@ -56,6 +56,7 @@ class CpuBackend final : public Backend {
     view_.normals = scene_.normals.empty() ? nullptr : scene_.normals.data();
     view_.materials = scene_.materials.data();
     view_.lights = scene_.lights.empty() ? nullptr : scene_.lights.data();
+    accel_ = build_cpu_accel(scene_);
   }
 
   void render_tile(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples,
@@ -146,14 +147,14 @@ class CpuBackend final : public Backend {
       }
       case Kernel::intersect: {
         const int q = queue_of(rg, p.items_from);
-        intersect_batch(scene, fp, buf.rays[q].data(), buf.hits.data(), buf.count[q]);
+        intersect_batch(accel_, scene, fp, buf.rays[q].data(), buf.hits.data(), buf.count[q]);
         return buf.count[q];
       }
       case Kernel::shade: return shade(rg, p, fp, target, buf);
       case Kernel::occlude: {
         const int q = queue_of(rg, p.items_from);
         const std::size_t slots = buf.count[q] * fp.light_count;
-        const std::size_t tested = occluded_batch(scene, fp, buf.shadows.data(), buf.occluded.data(), slots);
+        const std::size_t tested = occluded_batch(accel_, scene, fp, buf.shadows.data(), buf.occluded.data(), slots);
         // Lights in index order per ray: the same order of additions as the Vulkan kernel.
         for (std::size_t k = 0; k < slots; ++k) {
           const gpu::ShadowItem& sh = buf.shadows[k];
@@ -208,6 +209,7 @@ class CpuBackend final : public Backend {
   tbb::task_arena arena_;
   PreparedScene scene_;
   gpu::SceneView view_{};
+  CpuAccel accel_;
 };
 
 }  // namespace
