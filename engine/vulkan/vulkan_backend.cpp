@@ -1,0 +1,316 @@
+#include "vulkan_backend.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "buffer.h"
+#include "context.h"
+#include "engine/error.h"
+#include "graph_recorder.h"
+#include "pipelines.h"
+#include "shared/bindings.h"
+#include "timestamps.h"
+#include "validation.h"
+#include "vk_check.h"
+
+namespace raio::vk {
+namespace {
+
+constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+// Per tile pixel, every wavefront buffer: film, AOV, two ray queues, hits (+ shadows per light).
+constexpr std::size_t kPixelBytes = sizeof(glm::vec4) + sizeof(gpu::AovItem) + 2 * sizeof(gpu::RayItem) + sizeof(gpu::HitItem);
+// Samples per submit: bounds the timestamp pool and keeps 32-bit device totals from wrapping.
+constexpr std::uint32_t kMaxSamplesPerSubmit = 64;
+
+struct SceneBuffers {
+  Buffer triangles, nodes, normals, materials, lights;
+  std::uint32_t triangle_count = 0, node_count = 0, light_count = 0;
+  bool has_normals = false;
+};
+
+struct TileBuffers {
+  Buffer film, aov, rays[2], hits, shadows;
+  std::size_t pixels = 0;
+  std::uint32_t lights = 0;
+};
+
+class VulkanBackend final : public Backend {
+ public:
+  explicit VulkanBackend(const VulkanOptions& o) : ctx_(o.device, o.validation), pipelines_(ctx_), stamps_(ctx_) {
+    VkCommandPoolCreateInfo pci{};
+    pci.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pci.queueFamilyIndex = ctx_.queue_family();
+    RAIO_VK_CHECK(vkCreateCommandPool(ctx_.device(), &pci, nullptr, &pool_));
+    VkCommandBufferAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    ai.commandPool = pool_;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    RAIO_VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd_));
+    VkFenceCreateInfo fci{};
+    fci.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    RAIO_VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
+
+    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (gpu::RAIO_BINDING_COUNT - 1)},
+                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2}};
+    VkDescriptorPoolCreateInfo dpi{};
+    dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    dpi.maxSets = 2;
+    dpi.poolSizeCount = 2;
+    dpi.pPoolSizes = sizes;
+    RAIO_VK_CHECK(vkCreateDescriptorPool(ctx_.device(), &dpi, nullptr, &dpool_));
+    VkDescriptorSetLayout layouts[2] = {pipelines_.set_layout(), pipelines_.set_layout()};
+    VkDescriptorSetAllocateInfo dai{};
+    dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    dai.descriptorPool = dpool_;
+    dai.descriptorSetCount = 2;
+    dai.pSetLayouts = layouts;
+    RAIO_VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &dai, sets_));
+
+    dummy_ = Buffer(ctx_, 256, kStorage, Placement::device);
+    camera_ = Buffer(ctx_, sizeof(gpu::Camera), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::host);
+    counters_ = Buffer(ctx_, gpu::RAIO_COUNTER_WORDS * sizeof(std::uint32_t), kStorage, Placement::host);
+    dispatch_ = Buffer(ctx_, gpu::RAIO_MAX_TRACKED_BOUNCES * sizeof(VkDispatchIndirectCommand),
+                       kStorage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, Placement::device);
+  }
+
+  ~VulkanBackend() override {
+    vkDeviceWaitIdle(ctx_.device());
+    vkDestroyDescriptorPool(ctx_.device(), dpool_, nullptr);
+    vkDestroyFence(ctx_.device(), fence_, nullptr);
+    vkDestroyCommandPool(ctx_.device(), pool_, nullptr);
+  }
+
+  std::string name() const override { return "vulkan"; }
+  std::string device() const override {
+    const DeviceInfo& d = ctx_.info();
+    return d.name + " (" + d.type + ", " + d.driver + ", Vulkan " + d.api_version + ")";
+  }
+
+  std::size_t max_tile_pixels(std::uint32_t light_count) const override {
+    const std::size_t range = ctx_.limits().maxStorageBufferRange;
+    const std::size_t lights = std::max<std::uint32_t>(light_count, 1);
+    // The largest per-pixel buffer must fit one descriptor range.
+    std::size_t n = range / std::max(sizeof(gpu::RayItem), lights * sizeof(gpu::ShadowItem));
+    n = std::min<std::size_t>(n, std::size_t(ctx_.limits().maxComputeWorkGroupCount[0]) * gpu::RAIO_WORKGROUP_SIZE);
+    // And all of them together at most half the device-local heap (the scene needs the rest).
+    const std::size_t per_pixel = kPixelBytes + lights * sizeof(gpu::ShadowItem);
+    if (ctx_.info().device_local_bytes > 0) n = std::min<std::size_t>(n, ctx_.info().device_local_bytes / 2 / per_pixel);
+    return n;
+  }
+
+  void load_scene(const PreparedScene& s) override {
+    vkDeviceWaitIdle(ctx_.device());
+    scene_ = SceneBuffers{};
+    scene_.triangles = make_scene_buffer("triangles", s.triangles.data(), s.triangles.size() * sizeof(gpu::Triangle));
+    scene_.nodes = make_scene_buffer("bvh nodes", s.nodes.data(), s.nodes.size() * sizeof(gpu::BvhNode));
+    scene_.normals = make_scene_buffer("normals", s.normals.data(), s.normals.size() * sizeof(gpu::TriangleNormals));
+    scene_.materials = make_scene_buffer("materials", s.materials.data(), s.materials.size() * sizeof(gpu::Material));
+    scene_.lights = make_scene_buffer("lights", s.lights.data(), s.lights.size() * sizeof(gpu::Light));
+    scene_.triangle_count = static_cast<std::uint32_t>(s.triangles.size());
+    scene_.node_count = static_cast<std::uint32_t>(s.nodes.size());
+    scene_.light_count = static_cast<std::uint32_t>(s.lights.size());
+    scene_.has_normals = !s.normals.empty();
+    sets_dirty_ = true;
+  }
+
+  void render_tile(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples, const gpu::Camera& camera,
+                   TileTarget target, std::vector<PassTime>& timings) override {
+    const FrameGraph& g = rg.graph;
+    const std::size_t n = fp.tile_pixels;
+    if (n == 0 || samples == 0) return;
+    if (fp.light_count > scene_.light_count || fp.light_count > gpu::RAIO_MAX_LIGHTS)
+      throw Error("vulkan", "frame asks for " + std::to_string(fp.light_count) + " lights, the scene has " +
+                                std::to_string(scene_.light_count));
+    if (n > max_tile_pixels(fp.light_count))
+      throw Error("vulkan", "tile of " + std::to_string(n) + " pixels exceeds the device limit of " +
+                                std::to_string(max_tile_pixels(fp.light_count)));
+    ensure_tile(n, fp.light_count);
+    std::memcpy(camera_.mapped(), &camera, sizeof camera);
+    std::memcpy(tile_.film.mapped(), target.film, n * sizeof(glm::vec4));
+
+    RecordTarget rt;
+    rt.cmd = cmd_;
+    rt.pipelines = &pipelines_;
+    rt.stamps = &stamps_;
+    rt.sets[0] = sets_[0];
+    rt.sets[1] = sets_[1];
+    rt.counters = counters_.get();
+    rt.dispatch = dispatch_.get();
+    rt.spec_flags = spec_flags(rg, fp);
+    rt.physical = physical_buffers(rg);
+
+    std::vector<PassTime> sums(g.pass_count());
+    const std::uint64_t slots = std::uint64_t(n) * std::max<std::uint32_t>(fp.light_count, 1);
+    const std::uint32_t chunk =
+        std::max<std::uint32_t>(1, std::min<std::uint64_t>(kMaxSamplesPerSubmit, std::numeric_limits<std::uint32_t>::max() / slots));
+    for (std::uint32_t done = 0; done < samples;) {
+      const std::uint32_t run = std::min(chunk, samples - done);
+      gpu::FrameParams cfp = fp;
+      cfp.sample_index = fp.sample_index + done;
+      submit_chunk(rg, cfp, run, rt, sums);
+      done += run;
+    }
+    std::memcpy(target.film, tile_.film.mapped(), n * sizeof(glm::vec4));
+    if (target.aov && rg.aov != kNoBuffer && fp.sample_index == 0 && (fp.flags & gpu::RAIO_FLAG_WRITE_AOV))
+      std::memcpy(target.aov, tile_.aov.mapped(), n * sizeof(gpu::AovItem));
+    for (PassId pid : g.order()) {
+      PassTime& pt = sums[pid];
+      pt.pass = g.pass(pid).name;
+      pt.stage = g.pass(pid).stage;
+      pt.bytes = pt.items * g.bytes_per_item(pid);
+      timings.push_back(pt);
+    }
+  }
+
+ private:
+  void submit_chunk(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples, const RecordTarget& rt,
+                    std::vector<PassTime>& sums) {
+    stamps_.reserve(stamps_needed(rg, samples));
+    RAIO_VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+    VkCommandBufferBeginInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    RAIO_VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+    const RecordedTile rec = record_graph(rt, rg, fp, samples);
+    RAIO_VK_CHECK(vkEndCommandBuffer(cmd_));
+    VkSubmitInfo si{};
+    si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd_;
+    RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_));
+    RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, std::numeric_limits<std::uint64_t>::max()));
+    RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
+
+    // The one readback of the chunk: timestamps and the device's item totals.
+    const std::vector<std::uint64_t> ticks = stamps_.read(rec.stamp_count);
+    for (std::size_t i = 0; i < rec.stamp_pass.size(); ++i) sums[rec.stamp_pass[i]].ms += stamps_.delta_ms(ticks[i], ticks[i + 1]);
+    const auto* counters = static_cast<const std::uint32_t*>(counters_.mapped());
+    for (PassId pid : rg.graph.order()) {
+      const PassDecl& p = rg.graph.pass(pid);
+      std::uint64_t items = 0;
+      switch (p.kernel) {
+        case Kernel::intersect:
+        case Kernel::shade: items = counters[gpu::RAIO_COUNTER_RAY_TOTAL + p.bounce]; break;
+        case Kernel::occlude: items = counters[gpu::RAIO_COUNTER_SHADOW_TOTAL + p.bounce]; break;
+        default: items = std::uint64_t(fp.tile_pixels) * samples; break;  // one per tile pixel
+      }
+      sums[pid].items += items;
+    }
+  }
+
+  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes) {
+    if (bytes == 0) return {};
+    if (bytes > ctx_.limits().maxStorageBufferRange)
+      throw Error("vulkan", std::string("scene ") + what + " take " + std::to_string(bytes) +
+                                " bytes, more than this device's maxStorageBufferRange of " +
+                                std::to_string(ctx_.limits().maxStorageBufferRange));
+    Buffer b(ctx_, bytes, kStorage, Placement::device);
+    upload(ctx_, pool_, b, data, bytes);
+    return b;
+  }
+
+  void ensure_tile(std::size_t n, std::uint32_t lights) {
+    if (tile_.pixels >= n && tile_.lights >= lights && !sets_dirty_) return;
+    if (tile_.pixels < n || tile_.lights < lights) {
+      vkDeviceWaitIdle(ctx_.device());
+      const std::size_t l = std::max<std::uint32_t>(lights, 1);
+      tile_.film = Buffer(ctx_, n * sizeof(glm::vec4), kStorage, Placement::host);
+      tile_.aov = Buffer(ctx_, n * sizeof(gpu::AovItem), kStorage, Placement::host);
+      for (auto& r : tile_.rays) r = Buffer(ctx_, n * sizeof(gpu::RayItem), kStorage, Placement::device);
+      tile_.hits = Buffer(ctx_, n * sizeof(gpu::HitItem), kStorage, Placement::device);
+      tile_.shadows = Buffer(ctx_, n * l * sizeof(gpu::ShadowItem), kStorage, Placement::device);
+      tile_.pixels = n;
+      tile_.lights = lights;
+    }
+    write_sets();
+    sets_dirty_ = false;
+  }
+
+  void write_sets() {
+    auto or_dummy = [&](const Buffer& b) -> const Buffer& { return b ? b : dummy_; };
+    for (int p = 0; p < 2; ++p) {
+      const Buffer* by_binding[gpu::RAIO_BINDING_COUNT] = {};
+      by_binding[gpu::RAIO_BIND_TRIANGLES] = &or_dummy(scene_.triangles);
+      by_binding[gpu::RAIO_BIND_NODES] = &or_dummy(scene_.nodes);
+      by_binding[gpu::RAIO_BIND_NORMALS] = &or_dummy(scene_.normals);
+      by_binding[gpu::RAIO_BIND_MATERIALS] = &or_dummy(scene_.materials);
+      by_binding[gpu::RAIO_BIND_LIGHTS] = &or_dummy(scene_.lights);
+      by_binding[gpu::RAIO_BIND_CAMERA] = &camera_;
+      by_binding[gpu::RAIO_BIND_FILM] = &tile_.film;
+      by_binding[gpu::RAIO_BIND_AOV] = &tile_.aov;
+      by_binding[gpu::RAIO_BIND_RAYS_IN] = &tile_.rays[p];
+      by_binding[gpu::RAIO_BIND_RAYS_OUT] = &tile_.rays[1 - p];
+      by_binding[gpu::RAIO_BIND_HITS] = &tile_.hits;
+      by_binding[gpu::RAIO_BIND_SHADOWS] = &tile_.shadows;
+      by_binding[gpu::RAIO_BIND_COUNTERS] = &counters_;
+      by_binding[gpu::RAIO_BIND_DISPATCH] = &dispatch_;
+      VkDescriptorBufferInfo infos[gpu::RAIO_BINDING_COUNT];
+      VkWriteDescriptorSet writes[gpu::RAIO_BINDING_COUNT];
+      for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b) {
+        infos[b] = {by_binding[b]->get(), 0, by_binding[b]->size()};
+        writes[b] = {};
+        writes[b].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        writes[b].dstSet = sets_[p];
+        writes[b].dstBinding = b;
+        writes[b].descriptorCount = 1;
+        writes[b].descriptorType =
+            b == gpu::RAIO_BIND_CAMERA ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[b].pBufferInfo = &infos[b];
+      }
+      vkUpdateDescriptorSets(ctx_.device(), gpu::RAIO_BINDING_COUNT, writes, 0, nullptr);
+    }
+  }
+
+  // fp.flags with the features this scene and graph cannot serve cleared, so no kernel reads
+  // a dummy binding as if it held data.
+  std::uint32_t spec_flags(const RenderGraph& rg, const gpu::FrameParams& fp) const {
+    std::uint32_t f = fp.flags;
+    if (rg.aov == kNoBuffer) f &= ~gpu::RAIO_FLAG_WRITE_AOV;
+    if (!scene_.has_normals) f &= ~gpu::RAIO_FLAG_HAS_NORMALS;
+    if (scene_.node_count == 0) f &= ~gpu::RAIO_FLAG_USE_BVH;
+    return f;
+  }
+
+  std::vector<VkBuffer> physical_buffers(const RenderGraph& rg) const {
+    std::vector<VkBuffer> v(rg.graph.buffer_count(), dummy_.get());
+    auto set = [&](BufferId id, const Buffer& b) {
+      if (id != kNoBuffer && b) v[id] = b.get();
+    };
+    set(rg.triangles, scene_.triangles);
+    set(rg.nodes, scene_.nodes);
+    set(rg.normals, scene_.normals);
+    set(rg.materials, scene_.materials);
+    set(rg.lights, scene_.lights);
+    set(rg.film, tile_.film);
+    set(rg.aov, tile_.aov);
+    set(rg.rays[0], tile_.rays[0]);
+    set(rg.rays[1], tile_.rays[1]);
+    set(rg.hits, tile_.hits);
+    set(rg.shadows, tile_.shadows);
+    return v;
+  }
+
+  Context ctx_;
+  Pipelines pipelines_;
+  TimestampPool stamps_;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  VkDescriptorPool dpool_ = VK_NULL_HANDLE;
+  VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  Buffer dummy_, camera_, counters_, dispatch_;
+  SceneBuffers scene_;
+  TileBuffers tile_;
+  bool sets_dirty_ = true;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_vulkan_backend(const VulkanOptions& options) {
+  return std::make_unique<VulkanBackend>(options);
+}
+
+}  // namespace raio::vk

@@ -1,0 +1,13 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// intersect: closest hit of every live ray of this bounce's queue.
+#include "bindings.glsl"
+#include "shared/stages.h"
+
+void main() {
+  FrameParams f = frame_params();
+  uint i = gl_GlobalInvocationID.x;
+  if (i >= queue_count(f)) return;
+  RayItem r = rays_in[i];
+  hits[i] = trace_closest(f, r.origin, r.dir, r.tmax);
+}
