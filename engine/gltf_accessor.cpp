@@ -65,9 +65,10 @@ Strided locate(const tinygltf::Model& model, int view_index, std::size_t byte_of
   std::size_t view_end = 0;
   if (__builtin_add_overflow(view.byteOffset, view.byteLength, &view_end) ||
       view_end > buffer.data.size())
-    fail(vname + " needs bytes up to " + std::to_string(view.byteOffset) + "+" +
-         std::to_string(view.byteLength) + " but buffer " + std::to_string(view.buffer) +
-         " holds only " + std::to_string(buffer.data.size()) + " (buffer too short)");
+    fail(vname + " spans bytes " + std::to_string(view.byteOffset) + ".." +
+         std::to_string(view.byteOffset + view.byteLength) + " but buffer " +
+         std::to_string(view.buffer) + " holds only " + std::to_string(buffer.data.size()) +
+         " (buffer too short)");
   std::size_t stride = elem;
   if (!packed && view.byteStride != 0) {
     if (view.byteStride < elem)
@@ -173,9 +174,9 @@ std::vector<glm::vec3> read_vec3_float(const tinygltf::Model& model, int index,
   // Quantized positions (KHR_mesh_quantization) would need a dequantization step we lack.
   if (acc.type != TINYGLTF_TYPE_VEC3 || acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
       acc.normalized)
-    fail(label + " must be VEC3 of FLOAT, not normalized; it has component type " +
-         component_name(acc.componentType) + (acc.normalized ? " (normalized)" : "") +
-         " (unsupported component type)");
+    fail(label + " has unsupported component type " + component_name(acc.componentType) +
+         (acc.normalized ? " (normalized)" : "") + (acc.type != TINYGLTF_TYPE_VEC3 ? " or is not VEC3" : "") +
+         "; it must be FLOAT VEC3, not normalized");
   check_count(model, acc, 12, label);
   std::vector<glm::vec3> out(acc.count, glm::vec3(0.0f));
   read_elements(model, acc, 12, label, out, [](const unsigned char* p) {
@@ -190,8 +191,9 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index)
   const std::string label = "index accessor " + std::to_string(index);
   const tinygltf::Accessor& acc = get_accessor(model, index, label);
   if (acc.type != TINYGLTF_TYPE_SCALAR || !is_index_type(acc.componentType) || acc.normalized)
-    fail(label + " must be SCALAR UNSIGNED_BYTE/SHORT/INT; it has component type " +
-         component_name(acc.componentType));
+    fail(label + " has unsupported component type " + component_name(acc.componentType) +
+         (acc.type != TINYGLTF_TYPE_SCALAR ? " or is not SCALAR" : "") +
+         "; indices must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
   check_count(model, acc, component_size(acc.componentType), label);
   std::vector<std::uint32_t> out(acc.count, 0u);
   const int ctype = acc.componentType;

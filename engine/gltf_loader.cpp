@@ -26,8 +26,30 @@ using gltf::fail;
 // error, since ignoring it would render the wrong thing silently.
 constexpr std::array<const char*, 1> supported_required = {"KHR_lights_punctual"};
 
+// tinygltf quotes whole data URIs in its messages; a buffer's would be megabytes.
+std::string shorten_data_uris(const std::string& text) {
+  constexpr std::size_t keep = 48;
+  std::string out;
+  std::size_t at = 0;
+  while (true) {
+    std::size_t p = text.find("data:", at);
+    if (p == std::string::npos) break;
+    std::size_t end = text.find_first_of(" '\"\n", p);
+    if (end == std::string::npos) end = text.size();
+    out.append(text, at, p - at);
+    if (end - p > keep)
+      out += text.substr(p, keep) + "...(" + std::to_string(end - p) + " chars)";
+    else
+      out.append(text, p, end - p);
+    at = end;
+  }
+  out.append(text, at, std::string::npos);
+  return out;
+}
+
 // tinygltf's messages end lines with '\n' and may hold several; the CLI prints one line.
-std::string one_line(const std::string& text) {
+std::string one_line(const std::string& raw) {
+  const std::string text = shorten_data_uris(raw);
   std::string out;
   bool pending = false;
   for (char ch : text) {

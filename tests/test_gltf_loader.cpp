@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "builtin_scenes.h"
 #include "engine/error.h"
 #include "engine/gltf_loader.h"
 #include "support/gltf_writer.h"
@@ -550,4 +551,21 @@ TEST(PaperScenes, F8HasOneTriangleFacingTheCamera) {
   const glm::vec3 eye(s.cameras[0].to_world[3]);
   const auto& t = s.triangles[0];
   EXPECT_GT(glm::dot(geometric_normal(t), eye - t.v0), 0.0f);
+}
+
+// The embedded copies (what `raio render paper:f9` uses) load like the files.
+TEST(PaperScenes, BuiltinsAreEmbedded) {
+  EXPECT_EQ(raio::builtin_scene_names(), (std::vector<std::string>{"paper:f8", "paper:f9"}));
+  EXPECT_TRUE(raio::is_builtin_scene("paper:f9"));
+  EXPECT_FALSE(raio::is_builtin_scene("scenes/paper_f9.gltf"));
+  Scene f9 = raio::load_builtin_scene("paper:f9");
+  EXPECT_EQ(f9.triangles.size(), 22u);
+  EXPECT_EQ(f9.lights.size(), 1u);
+  EXPECT_EQ(f9.source, "paper:f9");
+  Scene f8 = raio::load_builtin_scene("paper:f8");
+  EXPECT_EQ(f8.triangles.size(), 1u);
+  EXPECT_EQ(f8.lights.size(), 1u);
+  const Scene file = load_source_scene("paper_f9.gltf");
+  for (std::size_t i = 0; i < file.triangles.size(); ++i)
+    EXPECT_EQ(f9.triangles[i].v0, file.triangles[i].v0);
 }
