@@ -8,6 +8,17 @@
 #include "shared/layout.h"
 #include "shared/bindings.h"
 
+// The CPU side computes these with GLM's formulas (-ffp-contract=off); GLSL's built-ins may
+// use approximate reciprocal square roots or fused forms. The same formulas here, plus the
+// host's NoContraction pass (engine/vulkan/spirv_exact.h), make both backends round alike,
+// which decides ties such as coplanar triangles and rays through shared edges.
+vec3 raio_cross(vec3 x, vec3 y) {
+  return vec3(x.y * y.z - y.y * x.z, x.z * y.x - y.z * x.x, x.x * y.y - y.x * x.y);
+}
+#define cross(a, b) raio_cross(a, b)
+#define inversesqrt(x) (1.0 / sqrt(x))
+#define normalize(v) ((v) * (1.0 / sqrt(dot((v), (v)))))
+
 // A bookkeeping kernel defines RAIO_LOCAL_SIZE_SET and declares its own size.
 #ifndef RAIO_LOCAL_SIZE_SET
 layout(local_size_x = RAIO_WORKGROUP_SIZE) in;

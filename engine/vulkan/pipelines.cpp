@@ -7,6 +7,7 @@
 #include "kernel_registry.h"
 #include "shared/bindings.h"
 #include "shared/layout.h"
+#include "spirv_exact.h"
 #include "vk_check.h"
 
 namespace raio::vk {
@@ -46,8 +47,9 @@ Pipelines::~Pipelines() {
 
 VkShaderModule Pipelines::module(const std::string& kernel) {
   if (auto it = modules_.find(kernel); it != modules_.end()) return it->second;
-  auto spirv = kernel_spirv(kernel);
-  if (spirv.empty()) throw Error("vulkan", "kernel '" + kernel + "' is not embedded in this build");
+  auto embedded = kernel_spirv(kernel);
+  if (embedded.empty()) throw Error("vulkan", "kernel '" + kernel + "' is not embedded in this build");
+  const std::vector<std::uint32_t> spirv = without_contraction(embedded);
   VkShaderModuleCreateInfo mi{};
   mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
   mi.codeSize = spirv.size() * sizeof(std::uint32_t);
