@@ -267,10 +267,8 @@ class Walker {
       scene_.warnings.push_back("textures are not supported: " +
                                 std::to_string(model_.textures.size()) +
                                 " texture(s) ignored, materials use their factors only");
-    if (scene_.dropped_degenerate + scene_.dropped_nonfinite > 0)
-      scene_.warnings.push_back("dropped " + std::to_string(scene_.dropped_degenerate) +
-                                " zero-area and " + std::to_string(scene_.dropped_nonfinite) +
-                                " non-finite triangle(s)");
+    // Dropped triangles are reported through Scene's counters, which apps/ print; a warning
+    // here would say it twice.
     if (scene_.materials.empty()) scene_.materials.push_back(default_material());
     if (scene_.triangles.empty())
       fail("no triangles in the scene" +

@@ -246,6 +246,33 @@ TEST(GltfLoader, DefaultSceneIsTheOneLoaded) {
   expect_triangle(s, 0, {0, 0, 7}, {1, 0, 7}, {0, 1, 7});
 }
 
+TEST(GltfLoader, WithoutScenesEveryParentlessNodeIsShown) {
+  // Roots are nodes 1 and 2 (node 0 is node 2's child); walked in index order: 1, 2, 0.
+  GltfWriter w;
+  int tri = w.add_mesh(json::array({GltfWriter::primitive(w.add_vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}))}));
+  w.add_node({{"mesh", tri}, {"translation", {0, 0, 1}}}, false);
+  w.add_node({{"mesh", tri}, {"translation", {0, 0, 2}}}, false);
+  w.add_node({{"mesh", tri}, {"translation", {0, 0, 3}}, {"children", {0}}}, false);
+  w.doc().erase("scenes");
+  w.doc().erase("scene");
+  Scene s = load(w);
+  ASSERT_EQ(s.triangles.size(), 3u);
+  EXPECT_FLOAT_EQ(s.triangles[0].v0.z, 2.0f);
+  EXPECT_FLOAT_EQ(s.triangles[1].v0.z, 3.0f);
+  EXPECT_FLOAT_EQ(s.triangles[2].v0.z, 4.0f);  // child of the node at z = 3
+}
+
+TEST(GltfLoader, RequiredLightsExtensionIsSupported) {
+  GltfWriter w;
+  single_primitive(w, GltfWriter::primitive(w.add_vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}})));
+  int l = w.add_light({{"type", "point"}, {"intensity", 2}});
+  w.add_node({{"extensions", {{"KHR_lights_punctual", {{"light", l}}}}}});
+  w.doc()["extensionsRequired"] = {"KHR_lights_punctual"};
+  Scene s = load(w);
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_TRUE(near(s.lights[0].intensity, {2, 2, 2}));
+}
+
 TEST(GltfLoader, NegativeScaleFlipsWindingSoFacingIsKept) {
   // Mirroring x about the plane x = 0 maps a surface facing +z to one still facing +z; the
   // raw mirrored vertex order would face -z, so the loader must swap two vertices.
@@ -447,9 +474,6 @@ TEST(GltfLoader, DegenerateAndNonFiniteTrianglesAreDroppedAndCounted) {
   expect_triangle(s, 1, p[12], p[13], p[14]);  // ids stay dense
   EXPECT_EQ(s.dropped_degenerate, 1u);
   EXPECT_EQ(s.dropped_nonfinite, 2u);
-  bool warned = false;
-  for (const auto& msg : s.warnings) warned |= msg.find("dropped") != std::string::npos;
-  EXPECT_TRUE(warned);
 }
 
 namespace {
