@@ -175,7 +175,8 @@ std::vector<glm::vec3> read_vec3_float(const tinygltf::Model& model, int index,
   if (acc.type != TINYGLTF_TYPE_VEC3 || acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
       acc.normalized)
     fail(label + " has unsupported component type " + component_name(acc.componentType) +
-         (acc.normalized ? " (normalized)" : "") + (acc.type != TINYGLTF_TYPE_VEC3 ? " or is not VEC3" : "") +
+         (acc.normalized ? " (normalized)" : "") +
+         (acc.type != TINYGLTF_TYPE_VEC3 ? " or is not VEC3" : "") +
          "; it must be FLOAT VEC3, not normalized");
   check_count(model, acc, 12, label);
   std::vector<glm::vec3> out(acc.count, glm::vec3(0.0f));

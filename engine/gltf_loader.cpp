@@ -202,7 +202,8 @@ Scene load_gltf_file(const std::filesystem::path& path) {
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)
       return parse_glb(bytes, where, base);
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     if (ext == ".glb") fail("not a GLB file (no 'glTF' magic at the start)");
     if (bytes.empty()) fail("empty file");
     return parse_text(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
