@@ -1,6 +1,16 @@
+# Developer tools, one executable per tools/*.cpp. Embree is the reference the BVH benchmark
+# races against; only bench_embree links it, the renderer never depends on it.
+find_package(embree 3 CONFIG)
 file(GLOB RAIO_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${RAIO_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  if(name STREQUAL "bench_embree" AND NOT embree_FOUND)
+    message(STATUS "Embree 3 not found: bench_embree is not built")
+    continue()
+  endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE raio_engine raio_cpu)
+  target_link_libraries(${name} PRIVATE raio_engine raio_cpu raio_scenes)
+  if(name STREQUAL "bench_embree")
+    target_link_libraries(${name} PRIVATE embree)
+  endif()
 endforeach()
