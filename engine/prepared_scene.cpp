@@ -11,9 +11,9 @@
 
 namespace raio {
 
-// Measured with tools/accel_crossover (docs/accel-crossover.md): below this many triangles the
+// Measured with bench_embree --crossover (docs/accel-crossover.md): below this many triangles the
 // flat list traces a frame faster than the BVH, build time included.
-std::uint32_t accel_crossover_triangles() { return 16; }
+std::uint32_t accel_crossover_triangles() { return 8; }
 
 namespace {
 

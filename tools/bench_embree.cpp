@@ -295,14 +295,15 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
   return 0;
 }
 
-// Frame time (BVH: build included) of list vs BVH on one thread, primary + shadow rays.
+// Frame time (BVH: build included) of list vs BVH on one thread, primary + shadow rays, on
+// paper:f9 and on the first n triangles of a tessellated sphere (auto-framed), growing n.
 void crossover(std::uint32_t side) {
-  std::printf("triangles  list_ms  bvh_ms(build+trace)  bvh_build_ms\n");
+  std::printf("scene                 triangles  list_ms  bvh_ms(build+trace)  bvh_build_ms\n");
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
-  for (std::uint32_t n : {8u, 12u, 16u, 24u, 32u, 48u, 64u, 96u, 128u, 256u, 512u}) {
-    Scene scene = load_scene_spec("gen:sphere:" + std::to_string(n));
+  Scene sphere = load_scene_spec("gen:sphere:4096");
+  auto run = [&](const std::string& name, const Scene& scene) {
     double best[2] = {1e30, 1e30}, build = 0;
-    for (int rep = 0; rep < 3; ++rep)
+    for (int rep = 0; rep < 5; ++rep)
       for (Accel a : {Accel::list, Accel::bvh}) {
         auto t0 = Clock::now();
         Workload w;
@@ -315,8 +316,21 @@ void crossover(std::uint32_t side) {
         best[k] = std::min(best[k], ms);
         if (k) build = w.prep.bvh.build_ms;
       }
-    std::printf("%9zu  %7.2f  %19.2f  %12.3f\n", load_scene_spec("gen:sphere:" + std::to_string(n)).triangles.size(),
-                best[0], best[1], build);
+    std::printf("%-20s  %9zu  %7.2f  %19.2f  %12.3f\n", name.c_str(), scene.triangles.size(), best[0], best[1],
+                build);
+  };
+  run("paper:f9", load_scene_spec("paper:f9"));
+  for (std::uint32_t n : {1u, 2u, 4u, 6u, 8u, 12u, 16u, 24u, 32u, 64u, 128u}) {
+    Scene s = sphere;
+    s.triangles.resize(n);
+    s.cameras.clear();
+    s.bounds = Bounds{};
+    for (const auto& t : s.triangles) {
+      s.bounds.extend(t.v0);
+      s.bounds.extend(t.v1);
+      s.bounds.extend(t.v2);
+    }
+    run("sphere prefix", s);
   }
 }
 
