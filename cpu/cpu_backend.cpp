@@ -195,7 +195,7 @@ class CpuBackend final : public Backend {
       const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
       target.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
       for (std::uint32_t l = 0; l < lights; ++l) buf.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-      if (aov && ray.depth == 0) target.aov[px] = gpu::aov_item(scene, ray, hit, s);
+      if (aov && ray.depth == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
       if (out >= 0) {
         gpu::RayItem r2;
         if (gpu::reflection_item(scene, fp, ray, s, r2)) buf.rays[out][next++] = r2;

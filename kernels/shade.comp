@@ -39,5 +39,5 @@ void main() {
       rays_out[slot] = next;
     }
   }
-  if (want_aov) aov[local] = aov_item(r, h, s);
+  if (want_aov) aov[local] = aov_item(h, s);
 }

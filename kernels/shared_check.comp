@@ -40,7 +40,7 @@ void main() {
     if (!trace_any(fp, sh.origin, sh.dir, sh.tmax)) r.throughput += sh.radiance;
     RayItem next;
     if (reflection_item(fp, r, s, next)) r = next;
-    AovItem a = aov_item(r, h, s);
+    AovItem a = aov_item(h, s);
     r.throughput += a.normal + shade_ambient(fp, r, s);
   }
   rays[i] = r;

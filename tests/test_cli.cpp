@@ -30,9 +30,11 @@ void expect_clean_failure(const std::string& args, const fs::path& output, const
   EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
   EXPECT_FALSE(fs::exists(output)) << args;
   // No temporary left behind either.
-  if (fs::is_directory(output.parent_path()))
-    for (const auto& e : fs::directory_iterator(output.parent_path()))
+  if (fs::is_directory(output.parent_path())) {
+    for (const auto& e : fs::directory_iterator(output.parent_path())) {
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    }
+  }
 }
 }  // namespace
 

@@ -116,7 +116,7 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
         const SurfacePoint sp = surface_at(scene, fp, r, h);
         film[px] += glm::vec4(shade_ambient(scene, fp, r, sp), 0.0f);
         for (std::uint32_t l = 0; l < fp.light_count; ++l) shadows[i * fp.light_count + l] = shadow_item(scene, r, sp, l);
-        if (want_aov) (*aov)[px] = aov_item(scene, r, h, sp);
+        if (want_aov) (*aov)[px] = aov_item(scene, h, sp);
         RayItem m;
         if (b < o.bounces && reflection_item(scene, fp, r, sp, m)) next.push_back(m);
       }
@@ -222,7 +222,9 @@ void check_frame(const Frame& f) {
   if (f.kind == FrameKind::render) {
     EXPECT_EQ(vk_rays, ref_rays);
     EXPECT_EQ(vk_shadows, ref_shadows);
-    if (f.bounces > 0) EXPECT_GT(ref_rays, std::uint64_t(pixels) * f.spp);  // the mirror sent bounce rays
+    if (f.bounces > 0) {
+      EXPECT_GT(ref_rays, std::uint64_t(pixels) * f.spp);  // the mirror sent bounce rays
+    }
   }
   const std::size_t messages = vk::validation_message_count() - before;
   for (const auto& m : vk::recent_validation_messages()) std::printf("validation: %s\n", m.c_str());

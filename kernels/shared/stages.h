@@ -115,7 +115,7 @@ RAIO_FN bool reflection_item(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(
   return true;
 }
 
-RAIO_FN AovItem aov_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(HitItem) hit,
+RAIO_FN AovItem aov_item(RAIO_SCENE_PARAMS RAIO_IN(HitItem) hit,
                          RAIO_IN(SurfacePoint) s) {
   AovItem a;
   a.depth = hit.t;
