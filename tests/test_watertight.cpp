@@ -105,11 +105,16 @@ void check_mesh(const std::string& name, const test::IndexedMesh& m, glm::vec3 c
     Counts mt = shoot(p, aim, true);
     std::printf("%-28s %-4s %zu rays at vertices/edges: watertight misses %zu, mt-epsilon misses %zu\n",
                 name.c_str(), p.uses_bvh ? "bvh" : "list", w.rays, w.misses, mt.misses);
-    if (accel == Accel::list) mt_misses = mt.misses;
     // The method is chosen per ray, not per structure: both structures miss the same rays.
-    else EXPECT_EQ(mt.misses, mt_misses) << name;
+    if (accel == Accel::list) {
+      mt_misses = mt.misses;
+    } else {
+      EXPECT_EQ(mt.misses, mt_misses) << name;
+    }
   }
-  if (expect_mt_misses) EXPECT_GT(mt_misses, 0u) << name;
+  if (expect_mt_misses) {
+    EXPECT_GT(mt_misses, 0u) << name;
+  }
 }
 
 TEST(Watertight, IcosphereVerticesAndEdges) {
