@@ -154,7 +154,9 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
   return pick->index;
 }
 
-Context::Context(const std::string& device_spec, bool validation) : instance_(validation), validation_(validation) {
+Context::Context(const std::string& device_spec, bool validation, const std::vector<const char*>& instance_extensions,
+                 const std::vector<const char*>& device_extensions)
+    : instance_(validation, instance_extensions), validation_(validation) {
   auto phys = instance_.physical_devices();
   std::vector<DeviceInfo> infos;
   for (std::uint32_t i = 0; i < phys.size(); ++i) infos.push_back(describe(phys[i], i));
@@ -182,6 +184,8 @@ Context::Context(const std::string& device_spec, bool validation) : instance_(va
   dci.pNext = &features;
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &qci;
+  dci.enabledExtensionCount = static_cast<std::uint32_t>(device_extensions.size());
+  dci.ppEnabledExtensionNames = device_extensions.data();
   RAIO_VK_CHECK(vkCreateDevice(phys_, &dci, nullptr, &device_));
   vkGetDeviceQueue(device_, family_, 0, &queue_);
 }

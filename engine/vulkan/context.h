@@ -15,7 +15,9 @@ namespace raio::vk {
 // when asked (throws if the layer is not installed).
 class Instance {
  public:
-  explicit Instance(bool validation);
+  // extra_extensions: e.g. the window system's surface extensions (raio-view); the compute
+  // path needs none.
+  explicit Instance(bool validation, const std::vector<const char*>& extra_extensions = {});
   ~Instance();
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
@@ -38,11 +40,14 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
 
 class Context {
  public:
-  Context(const std::string& device_spec, bool validation);
+  // The extension lists are for presenting (raio-view: surface and swapchain); compute needs none.
+  Context(const std::string& device_spec, bool validation, const std::vector<const char*>& instance_extensions = {},
+          const std::vector<const char*>& device_extensions = {});
   ~Context();
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
+  VkInstance instance() const { return instance_.get(); }
   VkDevice device() const { return device_; }
   VkPhysicalDevice physical() const { return phys_; }
   VkQueue queue() const { return queue_; }

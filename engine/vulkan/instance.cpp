@@ -22,7 +22,7 @@ bool layer_present(const char* name) {
 
 }  // namespace
 
-Instance::Instance(bool validation) {
+Instance::Instance(bool validation, const std::vector<const char*>& extra_extensions) {
   VkApplicationInfo app{};
   app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
   app.pApplicationName = "raio";
@@ -30,7 +30,7 @@ Instance::Instance(bool validation) {
   app.apiVersion = VK_API_VERSION_1_2;
 
   std::vector<const char*> layers;
-  std::vector<const char*> extensions;
+  std::vector<const char*> extensions(extra_extensions);
   VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
   VkValidationFeaturesEXT features{};
   VkDebugUtilsMessengerCreateInfoEXT messenger_ci = messenger_create_info();

@@ -1,0 +1,65 @@
+// The preview's main loop: scene, job and backends on one side, window, camera and presenter
+// on the other. One frame = input, (camera change -> restart), one sample, present, title.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "backend_choice.h"
+#include "camera_controller.h"
+#include "config.h"
+#include "engine/renderer.h"
+#include "presenter.h"
+#include "progressive.h"
+#include "window.h"
+
+namespace raio::view {
+
+struct ViewOptions {
+  std::string scene = "paper:f9";
+  app::BackendRequest backend;
+  RenderSettings settings;  // width, height, spp (target), depth, camera, seed
+  std::uint32_t frames = 0;  // scripted mode when > 0
+  std::string screenshot;    // scripted mode's output
+  bool quiet = false;
+};
+
+class Viewer {
+ public:
+  Viewer(ViewOptions options, ViewConfig config);
+  ~Viewer();
+  // Runs until Esc, the window closes, or the scripted frames are done.
+  void run();
+
+ private:
+  void load_scene(const std::string& spec);
+  void rebuild_job();
+  Backend& backend();
+  void use_backend(const std::string& name);
+  void restart();
+  void handle(const Input& input, double dt);
+  void act(Action a);
+  void update_title(const SampleStats& s, double frame_ms);
+  void screenshot(const std::string& path);
+  void report(const std::string& line) const;
+
+  ViewOptions o_;
+  RenderSettings live_;  // o_.settings with the keys' changes (kind, depth)
+  ViewConfig config_;
+  Window window_;
+  std::unique_ptr<Presenter> presenter_;
+  std::string spec_;
+  Scene scene_;
+  RenderJob job_;
+  CameraDesc home_;
+  CameraController camera_;
+  Progressive progressive_;
+  std::map<std::string, std::unique_ptr<Backend>> backends_;
+  std::map<std::string, std::uint64_t> loaded_;  // backend -> job generation it holds
+  std::uint64_t generation_ = 0;
+  std::string current_;
+  int shots_ = 0;
+};
+
+}  // namespace raio::view
