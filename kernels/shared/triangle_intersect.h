@@ -9,32 +9,45 @@
 
 RAIO_NAMESPACE_BEGIN
 
-// Per-ray constants of the watertight test, computed once per ray.
+// Per-ray constants of the watertight test, computed once per ray. The paper's permutation
+// (kx, ky, kz) and shear (sx, sy, sz) are folded into three row vectors, so a vertex is
+// transformed by dot products instead of indexing a vector with a runtime index (a switch in
+// GLM, a private-memory array on many GPU compilers). The rows hold only 1, -s and 0, so
+// a.x * r.x + a.y * r.y + a.z * r.z rounds exactly as a[kx] - sx * a[kz] does: adding an
+// exact zero changes nothing, and the test stays watertight.
 struct WatertightRay {
-  int kx;
-  int ky;
-  int kz;
-  float sx;
-  float sy;
-  float sz;
+  vec3 row_x;  // e_kx - sx e_kz
+  vec3 row_y;  // e_ky - sy e_kz
+  vec3 row_z;  // sz e_kz
 };
 
+RAIO_FN vec3 unit_axis(int k) { return vec3(k == 0 ? 1.0f : 0.0f, k == 1 ? 1.0f : 0.0f, k == 2 ? 1.0f : 0.0f); }
+
 RAIO_FN WatertightRay watertight_setup(vec3 dir) {
-  WatertightRay r;
   vec3 a = abs(dir);
-  r.kz = (a.x > a.y) ? ((a.x > a.z) ? 0 : 2) : ((a.y > a.z) ? 1 : 2);
-  r.kx = (r.kz + 1) % 3;
-  r.ky = (r.kx + 1) % 3;
+  int kz = (a.x > a.y) ? ((a.x > a.z) ? 0 : 2) : ((a.y > a.z) ? 1 : 2);
+  int kx = (kz + 1) % 3;
+  int ky = (kx + 1) % 3;
+  float dz = (kz == 0) ? dir.x : ((kz == 1) ? dir.y : dir.z);
   // Swap to preserve winding, so the sign of the determinant still says front or back.
-  if (dir[r.kz] < 0.0f) {
-    int tmp = r.kx;
-    r.kx = r.ky;
-    r.ky = tmp;
+  if (dz < 0.0f) {
+    int tmp = kx;
+    kx = ky;
+    ky = tmp;
   }
-  r.sx = dir[r.kx] / dir[r.kz];
-  r.sy = dir[r.ky] / dir[r.kz];
-  r.sz = 1.0f / dir[r.kz];
+  float dx = (kx == 0) ? dir.x : ((kx == 1) ? dir.y : dir.z);
+  float dy = (ky == 0) ? dir.x : ((ky == 1) ? dir.y : dir.z);
+  vec3 ez = unit_axis(kz);
+  WatertightRay r;
+  r.row_x = unit_axis(kx) - (dx / dz) * ez;
+  r.row_y = unit_axis(ky) - (dy / dz) * ez;
+  r.row_z = (1.0f / dz) * ez;
   return r;
+}
+
+RAIO_FN float shear_dot(vec3 a, vec3 row) {
+  RAIO_PRECISE float s = a.x * row.x + a.y * row.y + a.z * row.z;
+  return s;
 }
 
 // tuv receives (t, u, v) with u, v the weights of v1 and v2. Hits with 0 < t < tmax count.
@@ -43,12 +56,12 @@ RAIO_FN bool intersect_watertight(RAIO_IN(WatertightRay) r, vec3 org, vec3 v0, v
   RAIO_PRECISE vec3 a = v0 - org;
   RAIO_PRECISE vec3 b = v1 - org;
   RAIO_PRECISE vec3 c = v2 - org;
-  RAIO_PRECISE float ax = a[r.kx] - r.sx * a[r.kz];
-  RAIO_PRECISE float ay = a[r.ky] - r.sy * a[r.kz];
-  RAIO_PRECISE float bx = b[r.kx] - r.sx * b[r.kz];
-  RAIO_PRECISE float by = b[r.ky] - r.sy * b[r.kz];
-  RAIO_PRECISE float cx = c[r.kx] - r.sx * c[r.kz];
-  RAIO_PRECISE float cy = c[r.ky] - r.sy * c[r.kz];
+  float ax = shear_dot(a, r.row_x);
+  float ay = shear_dot(a, r.row_y);
+  float bx = shear_dot(b, r.row_x);
+  float by = shear_dot(b, r.row_y);
+  float cx = shear_dot(c, r.row_x);
+  float cy = shear_dot(c, r.row_y);
   // Each edge function is a difference of two rounded products; with contraction off (C++
   // -ffp-contract=off, GLSL precise) the edge shared by two triangles gives the same value
   // with opposite sign in both, which is what makes the test watertight.
@@ -58,9 +71,9 @@ RAIO_FN bool intersect_watertight(RAIO_IN(WatertightRay) r, vec3 org, vec3 v0, v
   if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) return false;
   RAIO_PRECISE float det = eu + ev + ew;
   if (det == 0.0f) return false;
-  RAIO_PRECISE float az = r.sz * a[r.kz];
-  RAIO_PRECISE float bz = r.sz * b[r.kz];
-  RAIO_PRECISE float cz = r.sz * c[r.kz];
+  float az = shear_dot(a, r.row_z);
+  float bz = shear_dot(b, r.row_z);
+  float cz = shear_dot(c, r.row_z);
   RAIO_PRECISE float tt = eu * az + ev * bz + ew * cz;
   // Compare t against (0, tmax) without dividing: multiply through by |det|.
   float sgn = (det < 0.0f) ? -1.0f : 1.0f;
