@@ -1,0 +1,158 @@
+// raio-view as issue 6 asks: the scripted preview's screenshot after N frames against
+// `raio render --spp N` of the same camera (the independent oracle: the batch renderer), on
+// both backends, with Vulkan validation on (any message fails the run); the headless error;
+// config files (a bad line names file:line, a good one sets the resolution). The window runs
+// under its own xvfb-run; every command has a timeout so a stuck window cannot hang the suite.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/image_io.h"
+#include "support/render_helpers.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kView = RAIO_BINARY_DIR "/apps/raio-view/raio-view";
+
+struct Cmd {
+  int rc = -1;
+  std::string out;
+};
+
+Cmd sh(const std::string& cmd) {
+  Cmd r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+// 24-bit depth: lavapipe offers no surface format on a 16-bit Xvfb screen.
+Cmd view_in_xvfb(const std::string& args) {
+  return sh("timeout 240 xvfb-run -a -s '-screen 0 1280x1024x24' " + kView + " " + args);
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+// The cross-backend test's tolerance (tests/test_vulkan_cross_backend.cpp), here on the
+// 8-bit sRGB values both PNGs hold: RMSE <= 2e-3 of the peak, <= 0.1% of pixels off by more
+// than 1e-3 of the peak. The preview accumulates the same samples in the same order, so the
+// expected difference is exactly zero; the test prints what it measured.
+void expect_same_image(const fs::path& got, const fs::path& want) {
+  int wa = 0, ha = 0, wb = 0, hb = 0;
+  const std::vector<float> a = raio::read_image_rgb(got, wa, ha);
+  const std::vector<float> b = raio::read_image_rgb(want, wb, hb);
+  ASSERT_EQ(wa, wb);
+  ASSERT_EQ(ha, hb);
+  ASSERT_EQ(a.size(), b.size());
+  double peak = 1e-6, sum2 = 0, max_diff = 0;
+  for (float v : b) peak = std::max(peak, double(v));
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < a.size(); i += 3) {
+    double px = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = std::abs(double(a[i + std::size_t(k)]) - double(b[i + std::size_t(k)]));
+      px = std::max(px, d);
+      sum2 += d * d;
+    }
+    max_diff = std::max(max_diff, px);
+    off += px > 1e-3 * peak;
+  }
+  const std::size_t n = a.size() / 3;
+  const double rmse = std::sqrt(sum2 / double(a.size()));
+  std::printf("%s vs %s: max abs diff %.3g, RMSE %.3g (peak %.3g), pixels off %zu of %zu\n", got.filename().c_str(),
+              want.filename().c_str(), max_diff, rmse, peak, off, n);
+  EXPECT_LE(rmse, 2e-3 * peak);
+  EXPECT_LE(double(off), 1e-3 * double(n));
+}
+
+void screenshot_matches_render(const std::string& backend) {
+  const fs::path dir = raio::test::temp_dir("view-" + backend);
+  const fs::path shot = dir / "view.png", want = dir / "render.png";
+  // 4 frames = 4 samples; the camera is the scene's own, untouched.
+  const std::string size = "--width 96 --height 72";
+  Cmd v = view_in_xvfb("paper:f9 --backend " + backend + " " + size + " --frames 4 --screenshot " + shot.string() +
+                       " --validation");
+  ASSERT_EQ(v.rc, 0) << v.out;
+  EXPECT_NE(v.out.find("4 spp"), std::string::npos) << v.out;
+  // The viewer compared the swapchain image it presented with the bytes it uploaded.
+  EXPECT_NE(v.out.find("swapchain: identical"), std::string::npos) << v.out;
+  std::printf("%s", v.out.c_str());
+  const auto r = raio::test::run_raio("render paper:f9 --backend cpu " + size + " --spp 4 -q -o " + want.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_image(shot, want);
+}
+
+}  // namespace
+
+TEST(View, ScreenshotMatchesRenderCpu) { screenshot_matches_render("cpu"); }
+
+TEST(View, ScreenshotMatchesRenderVulkan) { screenshot_matches_render("vulkan"); }
+
+TEST(View, NoDisplayIsOneLineError) {
+  const fs::path dir = raio::test::temp_dir("view-headless");
+  const fs::path shot = dir / "x.png";
+  Cmd r = sh("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + kView + " paper:f9 --frames 1 --screenshot " +
+             shot.string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_LT(r.rc, 124) << "crashed or hung";
+  EXPECT_EQ(lines(r.out), 1) << r.out;
+  EXPECT_EQ(r.out.rfind("raio-view: error: no display", 0), 0u) << r.out;
+  EXPECT_FALSE(fs::exists(shot));
+}
+
+TEST(View, BadConfigNamesTheLine) {
+  const fs::path dir = raio::test::temp_dir("view-config");
+  struct Bad {
+    const char* text;
+    int line;
+    const char* what;
+  };
+  const Bad cases[] = {
+      {"# resolution\nwidth = 320\nheight = tall\n", 3, "'tall' is not a whole number"},
+      {"width = 320\n\nwidht = 200\n", 3, "unknown setting 'widht'"},
+      {"key.quit = ESCAPE\nkey.reset = NOPE\n", 2, "unknown key name 'NOPE'"},
+      {"screenshot = a.png\nspp 16\n", 2, "expected 'setting = value'"},
+      {"spp = 0\n", 1, "'0' is not a whole number in 1..1048576"},
+  };
+  int i = 0;
+  for (const Bad& c : cases) {
+    const fs::path cfg = dir / ("bad" + std::to_string(++i) + ".cfg");
+    std::ofstream(cfg) << c.text;
+    // No display needed: the file is read before the window is opened.
+    Cmd r = sh("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + kView + " --config " + cfg.string());
+    EXPECT_NE(r.rc, 0) << c.text;
+    EXPECT_LT(r.rc, 124) << "crashed or hung";
+    EXPECT_EQ(lines(r.out), 1) << r.out;
+    const std::string where = cfg.string() + ":" + std::to_string(c.line) + ": ";
+    EXPECT_NE(r.out.find("raio-view: error: " + where + c.what), std::string::npos) << r.out;
+  }
+  Cmd missing = sh("timeout 60 " + kView + " --config " + (dir / "none.cfg").string());
+  EXPECT_NE(missing.rc, 0);
+  EXPECT_NE(missing.out.find("none.cfg: cannot read"), std::string::npos) << missing.out;
+}
+
+TEST(View, ConfigSetsResolution) {
+  const fs::path dir = raio::test::temp_dir("view-config-good");
+  const fs::path cfg = dir / "view.cfg", shot = dir / "shot.png";
+  std::ofstream(cfg) << "# a small window\nwidth = 80   # pixels\nheight = 50\nkey.screenshot = F12\n";
+  Cmd v = view_in_xvfb("paper:f8 --backend cpu --config " + cfg.string() + " --frames 1 --screenshot " + shot.string());
+  ASSERT_EQ(v.rc, 0) << v.out;
+  int w = 0, h = 0;
+  raio::read_image_rgb(shot, w, h);
+  EXPECT_EQ(w, 80);
+  EXPECT_EQ(h, 50);
+}
