@@ -132,16 +132,21 @@ std::vector<StabilityCase> stability_cases(std::uint32_t side, std::uint32_t acc
                             side, 50.0, glm::normalize(glm::dvec3(0.6, 0.7, 0.38)) * d));
   }
   // Grazing: an orthographic view descending at `deg` onto a grid that is long along v.
-  for (double deg : {5.0, 1.0}) {
+  // The same grid at a tenth of the size tells the determinant threshold (2 x area x cos < 1e-3
+  // for mt-epsilon) apart from the angle: its triangles pass the test at normal incidence.
+  const struct { double deg, scale; const char* name; } grazing[] = {
+      {5.0, 1.0, "grazing_5deg"}, {1.0, 1.0, "grazing_1deg"}, {1.0, 0.1, "grazing_1deg_small"}};
+  for (const auto& g : grazing) {
     StabilityCase c;
-    char name[32];
-    std::snprintf(name, sizeof name, "grazing_%gdeg", deg);
-    c.name = name;
-    c.description = "camera rays meeting the grid " + std::string(name + 8) + " above its plane";
+    c.name = g.name;
+    char what[128];
+    std::snprintf(what, sizeof what, "camera rays meeting a grid %g degrees above its plane, view %g units tall", g.deg,
+                  2.0 * g.scale);
+    c.description = what;
     c.scene = base_scene(c.name);
     c.settings = settings_for(side);
     const Frame f = rotated_frame({0.1, 0.2, 0.3});
-    const double a = deg * M_PI / 180.0, half = 1.0;
+    const double a = g.deg * M_PI / 180.0, half = g.scale;
     const double len = 2.0 * half / std::sin(a);  // extent along v the view sees
     const int cells = int(side) / 2 + 6;
     add_grid(c.scene, f, -1.3 * half, -0.65 * len, 2.6 * half / cells, 1.3 * len / cells, cells, cells, flat);

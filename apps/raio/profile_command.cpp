@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -126,8 +127,15 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
+// Debian's matplotlib lives with the system Python; a pyenv or venv python3 first in PATH
+// may lack it. RAIO_PYTHON overrides.
+std::string python() {
+  if (const char* p = std::getenv("RAIO_PYTHON")) return p;
+  return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
 void draw_chart(const std::string& chart, const std::string& json_path) {
-  const std::string cmd = "python3 " + quoted(charts_script().string()) + " " + quoted(json_path) + " -o " + quoted(chart);
+  const std::string cmd = quoted(python()) + " " + quoted(charts_script().string()) + " " + quoted(json_path) + " -o " + quoted(chart);
   if (std::system(cmd.c_str()) != 0) throw Error("--chart", "tools/charts.py failed for " + chart);
 }
 
@@ -147,8 +155,8 @@ void run(ProfileOptions o) {
   if (o.accuracy || o.stability) {
     if (!o.width_set) o.settings.width = o.stability ? 64 : 64;
     if (!o.height_set) o.settings.height = o.settings.width;
-    if (!o.runs_set) o.runs = o.accuracy ? 3 : 1;
-    if (o.warmup == 2 && o.stability) o.warmup = 0;
+    if (!o.runs_set) o.runs = o.accuracy ? 2 : 1;
+    if (o.warmup == 2) o.warmup = 0;  // earlier points have run (and JIT-compiled) the same kernels
   }
   validate(o.settings);
   check_writable("--json", o.json);
@@ -190,7 +198,7 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "CPU thread counts to compare (default: 1 and all)")->delimiter(',');
   cmd->add_option("--device", o->device, "Vulkan device index or name");
   cmd->add_flag("--validation", o->validation, "Enable Vulkan validation; fail on any message");
-  auto* runs = cmd->add_option("--runs", o->runs, "Timed frames per configuration (accuracy: 3, stability: 1)")
+  auto* runs = cmd->add_option("--runs", o->runs, "Timed frames per configuration (accuracy: 2, stability: 1)")
                    ->capture_default_str();
   cmd->add_option("--warmup", o->warmup, "Untimed frames first")->capture_default_str();
   auto* w = cmd->add_option("--width", o->settings.width, "Image width (accuracy/stability default 64)")->capture_default_str();

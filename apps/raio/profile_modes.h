@@ -30,7 +30,7 @@ struct ProfileOptions {
   std::uint32_t reference_spp = 256;
   double threshold = 2.0;  // sRGB 8-bit levels
   std::uint32_t list_max = 5000;  // --accuracy: the list method only up to this many triangles
-  std::uint32_t accumulation_spp = 65536;
+  std::uint32_t accumulation_spp = 16384;
   bool width_set = false, height_set = false, runs_set = false;
   bool quiet = false;
 };

@@ -34,6 +34,8 @@ ProfileOutput run_stability(const ProfileOptions& o) {
   for (const auto& c : cases) {
     nlohmann::json cj = {{"case", c.name}, {"description", c.description}, {"triangles", c.scene.triangles.size()}};
     for (IntersectMethod m : {IntersectMethod::watertight, IntersectMethod::mt_epsilon}) {
+      // The film's float sum does not depend on the method; spare the slowest case a second run.
+      if (c.accumulation && m == IntersectMethod::mt_epsilon) continue;
       RenderSettings s = c.settings;
       s.method = m;
       RenderJob job = make_render_job(c.scene, s);
