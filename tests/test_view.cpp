@@ -14,7 +14,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cpu/cpu_backend.h"
 #include "engine/image_io.h"
+#include "scenes/scene_source.h"
 #include "support/render_helpers.h"
 
 namespace fs = std::filesystem;
@@ -101,6 +103,40 @@ void screenshot_matches_render(const std::string& backend) {
 TEST(View, ScreenshotMatchesRenderCpu) { screenshot_matches_render("cpu"); }
 
 TEST(View, ScreenshotMatchesRenderVulkan) { screenshot_matches_render("vulkan"); }
+
+// Keys act live: Tab switches cpu -> vulkan, F8 loads paper:f8, '-' takes one bounce off;
+// pressed before the first sample, the result must be `raio render paper:f8 --depth 3`.
+TEST(View, ScriptedKeysSwitchBackendSceneAndDepth) {
+  const fs::path dir = raio::test::temp_dir("view-keys");
+  const fs::path shot = dir / "view.png", want = dir / "render.png";
+  Cmd v = view_in_xvfb("paper:f9 --backend cpu --width 80 --height 64 --frames 3 --keys 0:TAB,0:F8,0:MINUS --screenshot " +
+                       shot.string() + " --validation");
+  ASSERT_EQ(v.rc, 0) << v.out;
+  EXPECT_NE(v.out.find("paper:f8 on vulkan"), std::string::npos) << v.out;
+  // Neither paper scene has a mirror, so the depth shows only in the summary, not the image.
+  EXPECT_NE(v.out.find("depth 3,"), std::string::npos) << v.out;
+  const auto r = raio::test::run_raio("render paper:f8 --backend cpu --width 80 --height 64 --spp 3 --depth 3 -q -o " +
+                                      want.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_image(shot, want);
+}
+
+// F7 shows the paper's ray-direction frame; the oracle is the renderer run in-process with
+// RenderSettings.kind = ray_direction (raio render has no flag for the paper's tests).
+TEST(View, F7ShowsRayDirections) {
+  const fs::path dir = raio::test::temp_dir("view-f7");
+  const fs::path shot = dir / "view.png", want = dir / "render.png";
+  Cmd v = view_in_xvfb("paper:f9 --backend cpu --width 64 --height 48 --frames 1 --keys 0:F7 --screenshot " +
+                       shot.string());
+  ASSERT_EQ(v.rc, 0) << v.out;
+  raio::RenderSettings s;
+  s.width = 64;
+  s.height = 48;
+  s.kind = raio::FrameKind::ray_direction;
+  auto cpu = raio::cpu::make_cpu_backend(1);
+  raio::write_image(want, raio::test::render_with(raio::load_scene_spec("paper:f9"), *cpu, s), {});
+  expect_same_image(shot, want);
+}
 
 TEST(View, NoDisplayIsOneLineError) {
   const fs::path dir = raio::test::temp_dir("view-headless");

@@ -2,6 +2,7 @@
 // as one line, with a non-zero exit. Order of checks: command line, config file, output path,
 // display, and only then GLFW and Vulkan, so every cheap mistake fails fast and headless runs
 // fail with one clear line.
+#include <charconv>
 #include <cstdio>
 #include <exception>
 
@@ -39,6 +40,10 @@ int run(int argc, char** argv) {
   app.add_option("--screenshot", o.screenshot, "Scripted: write the last presented image here (PNG or EXR)")
       ->needs(frames);
   frames->needs("--screenshot");
+  std::vector<std::string> keys;
+  app.add_option("--keys", keys, "Scripted: key presses FRAME:KEY, e.g. 0:TAB,0:F8 (before that frame's sample)")
+      ->delimiter(',')
+      ->needs(frames);
   app.add_flag("-q,--quiet", o.quiet, "No notes or summary line");
   try {
     app.parse(argc, argv);
@@ -46,6 +51,17 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
 
+  for (const std::string& k : keys) {
+    const auto colon = k.find(':');
+    std::uint32_t frame = 0;
+    int code = -1;
+    if (colon != std::string::npos) {
+      auto [end, ec] = std::from_chars(k.data(), k.data() + colon, frame);
+      if (ec == std::errc() && end == k.data() + colon && colon > 0) code = raio::view::key_code(k.substr(colon + 1));
+    }
+    if (code < 0) throw raio::Error("--keys", "'" + k + "' is not FRAME:KEY (e.g. 0:F8, 3:TAB)");
+    o.keys.emplace_back(frame, code);
+  }
   raio::view::ViewConfig config = raio::view::default_config();
   if (!config_path.empty()) config = raio::view::read_config(config_path, config);
   o.settings.width = width ? width : config.width;

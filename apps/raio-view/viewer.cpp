@@ -229,7 +229,11 @@ void Viewer::run() {
     const auto start = Clock::now();
     const double dt = std::chrono::duration<double>(start - previous).count();
     previous = start;
-    handle(window_.take_input(), dt);
+    Input input = window_.take_input();
+    // Scripted presses go through the same bindings as real ones, before that frame's sample.
+    for (const auto& [frame, key] : o_.keys)
+      if (frame == frames) input.pressed.push_back(key);
+    handle(input, dt);
     if (window_.should_close()) break;
 
     const bool rendering = !progressive_.converged();
@@ -261,11 +265,11 @@ void Viewer::run() {
       char buf[512];
       const double n = std::max<double>(timed, 1);
       std::snprintf(buf, sizeof buf,
-                    "%s on %s (%s), %ux%u, %u frames, %u spp: %.1f ms per frame (%.1f fps; render %.1f ms, "
+                    "%s on %s (%s), %ux%u, depth %u, %u frames, %u spp: %.1f ms per frame (%.1f fps; render %.1f ms, "
                     "present %.1f ms; %u frames after the first), presented image read back from the %s swapchain: "
                     "identical",
                     spec_.c_str(), backend().name().c_str(), backend().device().c_str(), job_.settings.width,
-                    job_.settings.height, frames, progressive_.samples(), frame_sum / n, 1000.0 * n / frame_sum,
+                    job_.settings.height, job_.settings.depth, frames, progressive_.samples(), frame_sum / n, 1000.0 * n / frame_sum,
                     render_sum / n, present_sum / n, timed, presenter_->format_name().c_str());
       report(buf);
       break;

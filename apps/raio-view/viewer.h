@@ -5,6 +5,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "backend_choice.h"
 #include "camera_controller.h"
@@ -22,6 +24,7 @@ struct ViewOptions {
   RenderSettings settings;  // width, height, spp (target), depth, camera, seed
   std::uint32_t frames = 0;  // scripted mode when > 0
   std::string screenshot;    // scripted mode's output
+  std::vector<std::pair<std::uint32_t, int>> keys;  // scripted key presses: (frame, GLFW key)
   bool quiet = false;
 };
 
