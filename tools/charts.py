@@ -113,7 +113,7 @@ def chart_accuracy(j):
 
 
 def chart_stability(j):
-    fig, ax = plt.subplots(figsize=(12, 5.5))
+    fig, axes = plt.subplots(2, 1, figsize=(12, 7.5), sharex=True)
     cases = [c["case"] for c in j["cases"]]
     series = []
     for c in j["cases"]:
@@ -121,23 +121,27 @@ def chart_stability(j):
             if (r["method"], r["config"]) not in series:
                 series.append((r["method"], r["config"]))
     w = 0.8 / len(series)
-    for k, (m, cfg) in enumerate(series):
-        xs, ys = [], []
-        for i, c in enumerate(j["cases"]):
-            r = next((r for r in c["results"] if r["method"] == m and r["config"] == cfg), None)
-            if r is None:
-                continue
-            xs.append(i + (k - (len(series) - 1) / 2) * w)
-            ys.append(r["holes"] + r["acne"] + max(r["double_hits"], 0))
-        ax.bar(xs, [y + 0.5 for y in ys], w, bottom=0.5, label=f"{m} on {cfg}",
-               hatch="//" if m == "mt-epsilon" else None)
-    ax.set_yscale("log")
-    ax.set_xticks(range(len(cases)))
-    ax.set_xticklabels(cases, rotation=30, ha="right", fontsize=8)
-    ax.set_ylabel("failing pixels: holes + double hits + acne (count, log; 0 drawn at the axis)")
-    ax.set_xlabel("failure case")
-    ax.set_title(f"Stability: failures per case, {j['width']}x{j['height']} pixels per case")
-    ax.legend(fontsize=8)
+    panels = [(axes[0], lambda r: r["holes"] + r["acne"], "holes + acne (pixels, log)"),
+              (axes[1], lambda r: max(r["double_hits"], 0), "double hits, C++ ray set (pixels, log)")]
+    for ax, value, label in panels:
+        for k, (m, cfg) in enumerate(series):
+            xs, ys = [], []
+            for i, c in enumerate(j["cases"]):
+                r = next((r for r in c["results"] if r["method"] == m and r["config"] == cfg), None)
+                if r is None:
+                    continue
+                xs.append(i + (k - (len(series) - 1) / 2) * w)
+                ys.append(value(r))
+            # Bars start at 0.5 on the log axis, so a count of 0 draws nothing.
+            ax.bar(xs, ys, w, bottom=0.5, label=f"{m} on {cfg}", hatch="//" if m == "mt-epsilon" else None)
+        ax.set_yscale("log")
+        ax.set_ylim(0.5, None)
+        ax.set_ylabel(label)
+    axes[1].set_xticks(range(len(cases)))
+    axes[1].set_xticklabels(cases, rotation=30, ha="right", fontsize=8)
+    axes[1].set_xlabel("failure case (no bar: 0 failures)")
+    axes[0].set_title(f"Stability: failures per case, {j['width']}x{j['height']} pixels per case")
+    axes[0].legend(fontsize=8)
     caption(fig, j)
     return fig
 
