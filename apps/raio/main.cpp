@@ -7,11 +7,8 @@
 
 #include "engine/error.h"
 #include "info_command.h"
-#include "render_command.h"
-#if __has_include("profile_command.h")
 #include "profile_command.h"
-#define RAIO_HAS_PROFILE 1
-#endif
+#include "render_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Raio: a hybrid stream ray tracer (Vulkan compute and multithreaded CPU)", "raio"};
@@ -19,9 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   raio::app::add_render_command(app);
   raio::app::add_info_command(app);
-#ifdef RAIO_HAS_PROFILE
   raio::app::add_profile_command(app);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
