@@ -84,14 +84,16 @@ void Viewer::rebuild_job() {
 Backend& Viewer::backend() { return *backends_.at(current_); }
 
 void Viewer::use_backend(const std::string& name) {
+  std::string key = name;
   if (!backends_.count(name)) {
     app::BackendRequest req = o_.backend;
     req.backend = name;
     app::BackendChoice c = app::choose_backend(req);
     if (!c.reason.empty()) report("backend " + c.backend->name() + " (" + c.reason + ")");
-    backends_[name] = std::move(c.backend);
+    key = c.backend->name();  // "auto" is kept under the name it chose, so Tab reuses it
+    if (!backends_.count(key)) backends_[key] = std::move(c.backend);
   }
-  current_ = name;
+  current_ = key;
   restart();
 }
 
