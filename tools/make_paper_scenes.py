@@ -131,7 +131,7 @@ def f9():
 
     # The open front (z = 1, half-height 1) seen from 2.5 away fills a 0.8 rad view.
     g.camera("front", (0.0, 1.0, 3.5), 0.8)
-    g.point_light("ceiling", (0.0, 1.9, 0.0), 6.0)
+    g.point_light("ceiling", (0.4, 1.35, 1.1), 2.5)
     return g.text()
 
 
