@@ -21,5 +21,8 @@ foreach(src ${RAIO_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE raio_vulkan)
   endif()
   add_dependencies(${name} raio)
+  if(TARGET raio-view)
+    add_dependencies(${name} raio-view)  # test_view runs the preview binary
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endforeach()

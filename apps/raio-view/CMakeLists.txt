@@ -12,12 +12,3 @@ add_executable(raio-view ${RAIO_VIEW_SOURCES} ${CMAKE_SOURCE_DIR}/apps/raio/back
 target_include_directories(raio-view PRIVATE ${CMAKE_SOURCE_DIR}/apps/raio ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raio-view PRIVATE raio_engine raio_cpu raio_vulkan raio_scenes glfw CLI11::CLI11)
 target_compile_definitions(raio-view PRIVATE RAIO_HAS_VULKAN=1 RAIO_VERSION="${PROJECT_VERSION}")
-
-# tests/test_view.cpp runs this binary; the tests folder is configured after apps/, so the
-# dependency is added once every target exists.
-function(raio_view_test_dependency)
-  if(TARGET test_view)
-    add_dependencies(test_view raio-view)
-  endif()
-endfunction()
-cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL raio_view_test_dependency)
