@@ -57,7 +57,8 @@ class Builder:
         n = len(self.doc["accessors"])
         return {"attributes": {"POSITION": n - 2}, "indices": n - 1, "material": material}
 
-    def material(self, name, diffuse, ambient, specular=(0.0, 0.0, 0.0), shininess=1.0):
+    def material(self, name, diffuse, ambient, specular=(0.0, 0.0, 0.0), shininess=1.0,
+                 mirror=(0.0, 0.0, 0.0)):
         self.doc["materials"].append({
             "name": name,
             "pbrMetallicRoughness": {"baseColorFactor": list(diffuse) + [1.0],
@@ -65,7 +66,7 @@ class Builder:
                                      "roughnessFactor": 0.4 if any(specular) else 1.0},
             "extras": {"raio": {"ambient": list(ambient), "diffuse": list(diffuse),
                                 "specular": list(specular), "shininess": shininess,
-                                "mirror": [0.0, 0.0, 0.0]}},
+                                "mirror": list(mirror)}},
         })
         return len(self.doc["materials"]) - 1
 
@@ -103,21 +104,30 @@ def quad(a, b, c, d):
     return [(a, b, c), (a, c, d)]
 
 
-def f9():
+def room(mirrors):
+    """The F9 room and box; with mirrors, the box and the back wall reflect (mirror_room)."""
     g = Builder()
     white = g.material("white", (0.75, 0.75, 0.75), (0.1, 0.1, 0.1))
     red = g.material("red", (0.75, 0.15, 0.15), (0.1, 0.02, 0.02))
     green = g.material("green", (0.15, 0.75, 0.15), (0.02, 0.1, 0.02))
-    box = g.material("box", (0.55, 0.55, 0.7), (0.07, 0.07, 0.09), (0.3, 0.3, 0.3), 20.0)
+    if mirrors:
+        box = g.material("box", (0.1, 0.1, 0.12), (0.0, 0.0, 0.0), (0.3, 0.3, 0.3), 60.0,
+                         (0.8, 0.8, 0.8))
+        back = g.material("back", (0.35, 0.35, 0.4), (0.05, 0.05, 0.05), mirror=(0.45, 0.45, 0.5))
+    else:
+        box = g.material("box", (0.55, 0.55, 0.7), (0.07, 0.07, 0.09), (0.3, 0.3, 0.3), 20.0)
+        back = white
 
     # Room x, z in [-1, 1], y in [0, 2]; every wall winds counter-clockwise seen from inside.
     v = [(x, y, z) for y in (0.0, 2.0) for z in (1.0, -1.0) for x in (-1.0, 1.0)]
     # v[0..3]: floor (-1,0,1) (1,0,1) (-1,0,-1) (1,0,-1); v[4..7]: the same at y = 2.
-    walls_white = quad(0, 1, 3, 2) + quad(4, 6, 7, 5) + quad(2, 3, 7, 6)  # floor, ceiling, back
+    walls_white = quad(0, 1, 3, 2) + quad(4, 6, 7, 5)  # floor, ceiling
+    back_wall = quad(2, 3, 7, 6)
     left = quad(0, 2, 6, 4)   # x = -1, facing +x
     right = quad(1, 5, 7, 3)  # x = +1, facing -x
-    g.mesh("room", [g.primitive(v, walls_white, white), g.primitive(v, left, red),
-                    g.primitive(v, right, green)])
+    g.mesh("room", [g.primitive(v, walls_white + (back_wall if back == white else []), white),
+                    g.primitive(v, left, red), g.primitive(v, right, green)] +
+           ([g.primitive(v, back_wall, back)] if back != white else []))
 
     # Unit-less box of half-size 0.3 resting on the floor, turned 25 degrees about +Y.
     h = 0.3
@@ -132,7 +142,17 @@ def f9():
     # The open front (z = 1, half-height 1) seen from 2.5 away fills a 0.8 rad view.
     g.camera("front", (0.0, 1.0, 3.5), 0.8)
     g.point_light("ceiling", (0.4, 1.35, 1.1), 2.5)
+    if mirrors:
+        g.point_light("fill", (-0.6, 0.6, 0.8), 0.8)
     return g.text()
+
+
+def f9():
+    return room(mirrors=False)
+
+
+def mirror_room():
+    return room(mirrors=True)
 
 
 def f8():
@@ -147,6 +167,6 @@ def f8():
 
 
 if __name__ == "__main__":
-    for name, make in (("paper_f8.gltf", f8), ("paper_f9.gltf", f9)):
+    for name, make in (("paper_f8.gltf", f8), ("paper_f9.gltf", f9), ("mirror_room.gltf", mirror_room)):
         (SCENES / name).write_text(make())
         print("wrote", SCENES / name)
