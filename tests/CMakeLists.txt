@@ -6,7 +6,7 @@ include(GoogleTest)
 file(GLOB RAIO_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(raio_test_support STATIC ${RAIO_TEST_SUPPORT})
 target_include_directories(raio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu raio_scenes GTest::gtest nlohmann_json::nlohmann_json)
+target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu raio_vulkan raio_scenes GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(raio_test_support PUBLIC
   RAIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   RAIO_BINARY_DIR="${CMAKE_BINARY_DIR}"
@@ -17,9 +17,6 @@ foreach(src ${RAIO_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE raio_test_support GTest::gtest_main)
-  if(TARGET raio_vulkan)
-    target_link_libraries(${name} PRIVATE raio_vulkan)
-  endif()
   add_dependencies(${name} raio)
   if(TARGET raio-view)
     add_dependencies(${name} raio-view)  # test_view runs the preview binary
