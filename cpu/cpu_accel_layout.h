@@ -1,5 +1,6 @@
-// The CPU-only acceleration layout (private to cpu/cpu_accel*.cpp): 4-wide nodes collapsed from
-// the binary BVH and leaf triangles copied into SoA groups of four for the SIMD watertight test.
+// The CPU-only acceleration layout (private to cpu/cpu_accel*.cpp): W-wide nodes collapsed from
+// the binary BVH (W = 4 for SSE2, 8 for AVX2) and leaf triangles copied into SoA groups of W
+// for the SIMD watertight test.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -8,34 +9,47 @@
 
 namespace raio::cpu {
 
-// A child word: interior child = Node4 index; leaf = kLeafBit | groups << kGroupShift | first.
+// A child word: interior child = node index; leaf = kLeafBit | groups << kGroupShift | first.
 inline constexpr std::uint32_t kLeafBit = 0x80000000u;
 inline constexpr std::uint32_t kGroupShift = 27;
 inline constexpr std::uint32_t kFirstMask = (1u << kGroupShift) - 1u;
-inline constexpr std::uint32_t kNoPrim = 0xffffffffu;  // padding lane of a Tri4
+inline constexpr std::uint32_t kNoPrim = 0xffffffffu;  // padding lane of a triangle group
 
-// 128 bytes, two cache lines: the children's boxes in SoA (lo[axis][child]) and their words.
-// Unused child slots repeat the last box and are masked off by n.
-struct alignas(64) Node4 {
-  float lo[3][4];
-  float hi[3][4];
-  std::uint32_t child[4];
-  std::uint32_t n;  // children in use, 2..4
-  std::uint32_t pad[3];
+// The children's boxes in SoA (lo[axis][child]) and their words. Unused child slots repeat
+// the last box and are masked off by n. W = 4: 128 bytes; W = 8: 256 bytes.
+template <int W>
+struct alignas(64) NodeW {
+  float lo[3][W];
+  float hi[3][W];
+  std::uint32_t child[W];
+  std::uint32_t n;  // children in use, 2..W
 };
-static_assert(sizeof(Node4) == 128);
+static_assert(sizeof(NodeW<4>) == 128 && sizeof(NodeW<8>) == 256);
 
-// Four triangles' vertices, SoA: v[3 * vertex + axis][lane], exact copies of the Triangle's.
+// W triangles' vertices, SoA: v[3 * vertex + axis][lane], exact copies of the Triangle's.
 // prim = index into SceneView.triangles, kNoPrim for padding lanes.
-struct alignas(16) Tri4 {
-  float v[9][4];
-  std::uint32_t prim[4];
+template <int W>
+struct alignas(4 * W) TriW {
+  float v[9][W];
+  std::uint32_t prim[W];
 };
-static_assert(sizeof(Tri4) == 160);
+
+template <int W>
+struct AccelW {
+  std::vector<NodeW<W>> nodes;  // nodes[0] is the root
+  std::vector<TriW<W>> groups;
+};
 
 struct CpuAccelData {
-  std::vector<Node4> nodes;  // nodes[0] is the root; empty when the whole tree is one leaf
-  std::vector<Tri4> groups;
+  int width = 4;  // which of the two layouts is filled
+  AccelW<4> a4;
+  AccelW<8> a8;
 };
+
+// The AVX2 traversal (cpu_accel_avx2.cpp); call only where the CPU has AVX2.
+void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
+                          gpu::HitItem* hits, std::size_t n);
+void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
+                         std::uint8_t* occluded, std::size_t n);
 
 }  // namespace raio::cpu

@@ -26,8 +26,12 @@ struct CpuAccelData;
 struct CpuAccel {
   std::shared_ptr<const CpuAccelData> data;  // null: use the shared traversal
   std::size_t bytes() const;                 // memory it holds beyond the PreparedScene
+  int width() const;                         // SIMD width of its nodes (4, 8), 0 when null
 };
-CpuAccel build_cpu_accel(const PreparedScene& scene);
+// width 0 picks the widest the CPU runs (8 with AVX2, else 4); 4 and 8 force one (8 throws
+// raio::Error without AVX2). Tests force each to check both paths.
+CpuAccel build_cpu_accel(const PreparedScene& scene, int width = 0);
+bool cpu_has_avx2();
 
 void intersect_batch(const CpuAccel& accel, const gpu::SceneView& scene,
                      const gpu::FrameParams& fp, const gpu::RayItem* rays, gpu::HitItem* hits,

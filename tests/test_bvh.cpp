@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -349,14 +350,27 @@ TEST(CpuAccel, MatchesSharedTraversal) {
        {big, test::scene_of(concat(test::to_triangles(test::icosphere(5, 10.0f, far)),
                                    test::random_soup(5000, 6, far, 25.0f, true)))}) {
     PreparedScene p = prepare_scene(scene, Accel::bvh);
-    cpu::CpuAccel accel = cpu::build_cpu_accel(p);
     Rays rays = random_rays(scene.bounds, 100000, 5);
     Rays cam = camera_rays(scene, p, 320, 320);
-    for (const Rays* r : {&rays, &cam}) {
-      std::size_t hits = 0, blocked = 0;
-      EXPECT_EQ(compare(p, trace(p, *r), p, trace(p, *r, &accel), hits, blocked), 0u);
-      EXPECT_GT(hits, r->closest.size() / 10);
-      EXPECT_GT(blocked, 0u);
+    Answers ref[2] = {trace(p, rays), trace(p, cam)};
+    // Both SIMD paths: SSE2 (4-wide) always, AVX2 (8-wide) where the CPU has it.
+    for (int width : {4, 8}) {
+      if (width == 8 && !cpu::cpu_has_avx2()) continue;
+      cpu::CpuAccel accel = cpu::build_cpu_accel(p, width);
+      ASSERT_EQ(accel.width(), width);
+      for (int k = 0; k < 2; ++k) {
+        const Rays* r = k == 0 ? &rays : &cam;
+        std::size_t hits = 0, blocked = 0;
+        Answers a = trace(p, *r, &accel);
+        EXPECT_EQ(compare(p, ref[k], p, a, hits, blocked), 0u) << "width " << width;
+        EXPECT_GT(hits, r->closest.size() / 10);
+        EXPECT_GT(blocked, 0u);
+        // Bit-identical, not just within tolerance: u, v and t are the same floats.
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < a.hits.size(); ++i)
+          differ += std::memcmp(&a.hits[i], &ref[k].hits[i], sizeof(gpu::HitItem)) != 0;
+        EXPECT_EQ(differ, 0u) << "width " << width;
+      }
     }
   }
 }

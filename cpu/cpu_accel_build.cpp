@@ -1,0 +1,139 @@
+// Builds the CPU layout (cpu_accel_layout.h) from the binary BVH: W-wide nodes made by opening
+// the largest interior child until W children are reached (the biggest box is the one most
+// rays enter), and leaves copied into SoA triangle groups of W.
+#include <algorithm>
+
+#include "cpu_accel_layout.h"
+#include "engine/error.h"
+
+namespace raio::cpu {
+namespace {
+
+float area(const gpu::BvhNode& n) {
+  glm::vec3 d = n.bmax - n.bmin;
+  return d.x * d.y + d.y * d.z + d.z * d.x;
+}
+
+template <int W>
+struct Collapser {
+  const std::vector<gpu::BvhNode>& bin;
+  const std::vector<gpu::Triangle>& tris;
+  std::uint32_t merge_leaf;  // a subtree of at most this many triangles becomes one leaf
+  AccelW<W>& out;
+  std::vector<std::uint32_t> first, count;  // per binary node: its subtree's triangle range
+
+  // Triangle ranges of every subtree (a subtree's leaves are contiguous: the builder
+  // partitions in place). Returns false if that ever fails, and then nothing is merged.
+  bool ranges(std::uint32_t b) {
+    const gpu::BvhNode& n = bin[b];
+    if (n.count > 0) {
+      first[b] = n.child_or_first;
+      count[b] = n.count;
+      return true;
+    }
+    std::uint32_t l = n.child_or_first, r = l + 1;
+    bool ok = ranges(l) && ranges(r);
+    first[b] = first[l];
+    count[b] = count[l] + count[r];
+    return ok && first[r] == first[l] + count[l];
+  }
+
+  bool is_leaf(std::uint32_t b) const { return bin[b].count > 0 || count[b] <= merge_leaf; }
+
+  std::uint32_t leaf_word(std::uint32_t b) {
+    std::uint32_t f = first[b], c = count[b];
+    std::uint32_t g0 = std::uint32_t(out.groups.size());
+    for (std::uint32_t i = 0; i < c; i += W) {
+      TriW<W> g{};
+      for (std::uint32_t k = 0; k < W; ++k) {
+        const gpu::Triangle& t = tris[f + std::min(i + k, c - 1)];
+        g.prim[k] = i + k < c ? f + i + k : kNoPrim;
+        for (int a = 0; a < 3; ++a) {
+          g.v[a][k] = t.v0[a];
+          g.v[3 + a][k] = t.v1[a];
+          g.v[6 + a][k] = t.v2[a];
+        }
+      }
+      out.groups.push_back(g);
+    }
+    std::uint32_t ng = std::uint32_t(out.groups.size()) - g0;
+    if (g0 > kFirstMask || ng >= (1u << (31 - kGroupShift)))
+      throw Error("cpu accel", "scene too large for the leaf encoding");
+    return kLeafBit | (ng << kGroupShift) | g0;
+  }
+
+  std::uint32_t node(std::uint32_t b) {
+    std::uint32_t kids[W] = {bin[b].child_or_first, bin[b].child_or_first + 1};
+    std::uint32_t n = 2;
+    while (n < W) {
+      int best = -1;
+      float best_area = -1.0f;
+      for (std::uint32_t k = 0; k < n; ++k)
+        if (!is_leaf(kids[k]) && area(bin[kids[k]]) > best_area) {
+          best = int(k);
+          best_area = area(bin[kids[k]]);
+        }
+      if (best < 0) break;
+      std::uint32_t c = bin[kids[best]].child_or_first;
+      kids[best] = c;
+      kids[n++] = c + 1;
+    }
+    std::uint32_t me = std::uint32_t(out.nodes.size());
+    out.nodes.emplace_back();
+    NodeW<W> nd{};
+    nd.n = n;
+    for (std::uint32_t k = 0; k < W; ++k) {
+      const gpu::BvhNode& c = bin[kids[std::min(k, n - 1)]];
+      for (int a = 0; a < 3; ++a) {
+        nd.lo[a][k] = c.bmin[a];
+        nd.hi[a][k] = c.bmax[a];
+      }
+    }
+    for (std::uint32_t k = 0; k < n; ++k) nd.child[k] = is_leaf(kids[k]) ? leaf_word(kids[k]) : node(kids[k]);
+    out.nodes[me] = nd;
+    return me;
+  }
+};
+
+template <int W>
+void collapse(const PreparedScene& scene, std::uint32_t merge_leaf, AccelW<W>& out) {
+  std::size_t nb = scene.nodes.size();
+  Collapser<W> c{scene.nodes, scene.triangles, merge_leaf, out, std::vector<std::uint32_t>(nb),
+                 std::vector<std::uint32_t>(nb)};
+  if (!c.ranges(0)) c.merge_leaf = 0;
+  out.nodes.reserve(nb / W + 1);
+  out.groups.reserve(scene.triangles.size() / 2 + 1);
+  c.node(0);
+}
+
+}  // namespace
+
+std::size_t CpuAccel::bytes() const {
+  if (!data) return 0;
+  return data->a4.nodes.size() * sizeof(NodeW<4>) + data->a4.groups.size() * sizeof(TriW<4>) +
+         data->a8.nodes.size() * sizeof(NodeW<8>) + data->a8.groups.size() * sizeof(TriW<8>);
+}
+
+int CpuAccel::width() const { return data ? data->width : 0; }
+
+bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
+
+CpuAccel build_cpu_accel(const PreparedScene& scene, int width) {
+  CpuAccel a;
+  // A tree that is one leaf gains nothing from the wide layout: the shared traversal runs it.
+  if (!scene.uses_bvh || scene.nodes.empty() || scene.nodes[0].count > 0) return a;
+  if (width == 0) width = cpu_has_avx2() ? 8 : 4;
+  if (width != 4 && !(width == 8 && cpu_has_avx2()))
+    throw Error("cpu accel", "width " + std::to_string(width) + " is not available on this CPU");
+  auto d = std::make_shared<CpuAccelData>();
+  d->width = width;
+  // Leaves of up to W triangles: one SIMD test (docs/bvh.md has the measurement).
+  if (width == 8)
+    collapse(scene, 8, d->a8);
+  else
+    collapse(scene, 8, d->a4);
+  a.data = std::move(d);
+  return a;
+}
+
+}  // namespace raio::cpu

@@ -1,0 +1,286 @@
+// Traversal and leaf kernels of the CPU layout, written once over a SIMD policy V (V::W lanes:
+// SseV in cpu_accel.cpp, Avx2V in cpu_accel_avx2.cpp, which includes this under an AVX2 target
+// pragma). Instantiate only with a policy type of internal linkage, so that code compiled for
+// AVX2 can never be linked in for the SSE2 path.
+//
+// Why hits are the shared traversal's, bit for bit:
+// - the box test repeats intersect_box's exact operations (subtract, multiply, min/max, pad),
+//   and every wide child box is a binary node box, so the monotonicity argument of
+//   traverse.h (hit_in_box) still guarantees that no accepted hit is culled;
+// - a popped entry is skipped iff tnear > (hit.t * margin) * pad, which is exactly when the
+//   shared re-test on pop would fail (min and the rounded product commute);
+// - a wide leaf may be a whole binary subtree of a few triangles: it tests a superset of what
+//   the binary traversal tests there, inside a box that still contains each triangle's box,
+//   and the closest hit does not depend on which extra triangles are tested or in what order
+//   (smallest t, ties to the lowest Triangle.id);
+// - the triangle test runs intersect_watertight's float operations lane for lane in the same
+//   order (no FMA: neither SSE2 nor the AVX2 target has it), with every reject condition in
+//   the scalar code's own form (x <= 0 || x >= y, not its negation), so NaN lanes, signed
+//   zeros and every rounded value come out as there;
+// - within a leaf, lanes are accepted in list order with list_closest's bound: the SIMD test
+//   runs against the bound at the start of the group, and each candidate lane is re-checked
+//   against the bound as lowered by the lanes before it; then hit_in_box (same operations,
+//   with the ray's safe inverse computed once) and the shared tie rule.
+#pragma once
+#include "cpu_accel_layout.h"
+#include "kernels/shared/traverse.h"
+
+namespace raio::cpu::kernels {
+
+template <class V>
+struct Ray {
+  typename V::R o[3], inv[3];      // for boxes
+  typename V::R rx[3], ry[3], rz[3];  // the shear rows of WatertightRay
+  glm::vec3 org, dir, inv_s;
+};
+
+template <class V>
+inline Ray<V> make_ray(glm::vec3 org, glm::vec3 dir) {
+  Ray<V> r;
+  gpu::WatertightRay wr = gpu::watertight_setup(dir);
+  r.org = org;
+  r.dir = dir;
+  r.inv_s = gpu::safe_inverse(dir);
+  for (int a = 0; a < 3; ++a) {
+    r.o[a] = V::set1(org[a]);
+    r.inv[a] = V::set1(r.inv_s[a]);
+    r.rx[a] = V::set1(wr.row_x[a]);
+    r.ry[a] = V::set1(wr.row_y[a]);
+    r.rz[a] = V::set1(wr.row_z[a]);
+  }
+  return r;
+}
+
+// intersect_box over W children at once; returns the hit mask, tnear per lane in tn.
+template <class V>
+inline int box_w(const NodeW<V::W>& nd, const Ray<V>& r, float tmax, float* tn_out) {
+  using R = typename V::R;
+  R tnx, tfx, tn, tf;
+  for (int a = 0; a < 3; ++a) {
+    R t0 = V::mul(V::sub(V::load(nd.lo[a]), r.o[a]), r.inv[a]);
+    R t1 = V::mul(V::sub(V::load(nd.hi[a]), r.o[a]), r.inv[a]);
+    R mn = V::min(t0, t1), mx = V::max(t0, t1);
+    if (a == 0) {
+      tnx = mn;
+      tfx = mx;
+    } else if (a == 1) {
+      tnx = V::max(tnx, mn);
+      tfx = V::min(tfx, mx);
+    } else {
+      tn = V::max(tnx, V::max(mn, V::zero()));
+      tf = V::min(tfx, V::min(mx, V::set1(tmax)));
+    }
+  }
+  tf = V::mul(tf, V::set1(gpu::RAIO_SLAB_PAD));
+  V::store(tn_out, tn);
+  return V::movemask(V::cmple(tn, tf)) & ((1 << nd.n) - 1);
+}
+
+// Lane results, valid where intersect_w's mask has its bit set.
+template <int W>
+struct Hits {
+  alignas(4 * W) float t[W];
+  alignas(4 * W) float u[W];
+  alignas(4 * W) float v[W];
+  alignas(4 * W) float ts[W];  // t * |det| and |det|: what the tmax re-check compares
+  alignas(4 * W) float ds[W];
+};
+
+template <class V>
+inline typename V::R shear_dot(const typename V::R a[3], const typename V::R row[3]) {
+  return V::add(V::add(V::mul(a[0], row[0]), V::mul(a[1], row[1])), V::mul(a[2], row[2]));
+}
+
+// Bit k set iff intersect_watertight(wr, org, lane k's vertices, tmax) returns true.
+template <class V>
+inline int intersect_w(const TriW<V::W>& g, const Ray<V>& r, float tmax, Hits<V::W>& out) {
+  using R = typename V::R;
+  const R zero = V::zero();
+  R a[3], b[3], c[3];
+  for (int k = 0; k < 3; ++k) {
+    a[k] = V::sub(V::load(g.v[k]), r.o[k]);
+    b[k] = V::sub(V::load(g.v[3 + k]), r.o[k]);
+    c[k] = V::sub(V::load(g.v[6 + k]), r.o[k]);
+  }
+  R ax = shear_dot<V>(a, r.rx), ay = shear_dot<V>(a, r.ry);
+  R bx = shear_dot<V>(b, r.rx), by = shear_dot<V>(b, r.ry);
+  R cx = shear_dot<V>(c, r.rx), cy = shear_dot<V>(c, r.ry);
+  R eu = V::sub(V::mul(cx, by), V::mul(cy, bx));
+  R ev = V::sub(V::mul(ax, cy), V::mul(ay, cx));
+  R ew = V::sub(V::mul(bx, ay), V::mul(by, ax));
+  R any_neg = V::bor(V::bor(V::cmplt(eu, zero), V::cmplt(ev, zero)), V::cmplt(ew, zero));
+  R any_pos = V::bor(V::bor(V::cmpgt(eu, zero), V::cmpgt(ev, zero)), V::cmpgt(ew, zero));
+  R reject = V::bor(V::band(any_neg, any_pos), V::is_pad(g.prim));
+  constexpr int kAll = (1 << V::W) - 1;
+  if (V::movemask(reject) == kAll) return 0;
+  R det = V::add(V::add(eu, ev), ew);
+  reject = V::bor(reject, V::cmpeq(det, zero));
+  R az = shear_dot<V>(a, r.rz), bz = shear_dot<V>(b, r.rz), cz = shear_dot<V>(c, r.rz);
+  R tt = V::add(V::add(V::mul(eu, az), V::mul(ev, bz)), V::mul(ew, cz));
+  // sgn = det < 0 ? -1 : 1; multiplying by it is exact, the same as flipping the sign bit.
+  R sign = V::band(V::cmplt(det, zero), V::set1(-0.0f));
+  R ts = V::bxor(tt, sign);
+  R ds = V::bxor(det, sign);
+  R tm = V::set1(tmax);
+  reject = V::bor(reject, V::bor(V::cmple(ts, zero), V::cmpge(ts, V::mul(tm, ds))));
+  int rej = V::movemask(reject);
+  if (rej == kAll) return 0;
+  R inv = V::div(V::set1(1.0f), det);
+  R t = V::mul(tt, inv);
+  R accept = V::band(V::cmpgt(t, zero), V::cmplt(t, tm));
+  V::store(out.t, t);
+  V::store(out.u, V::mul(ev, inv));
+  V::store(out.v, V::mul(ew, inv));
+  V::store(out.ts, ts);
+  V::store(out.ds, ds);
+  return V::movemask(accept) & ~rej;
+}
+
+// hit_in_box with the ray's safe inverse precomputed: the same operations.
+template <class V>
+inline bool in_box(const gpu::Triangle& tri, const Ray<V>& r, float t) {
+  glm::vec3 lo = glm::min(glm::min(tri.v0, tri.v1), tri.v2);
+  glm::vec3 hi = glm::max(glm::max(tri.v0, tri.v1), tri.v2);
+  return gpu::intersect_box(r.org, r.inv_s, lo, hi, t * gpu::RAIO_T_MARGIN) >= 0.0f;
+}
+
+// list_closest over a leaf's triangles, in their list order.
+template <class V>
+inline void leaf_closest(const gpu::SceneView& scene, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
+                         gpu::HitItem& hit) {
+  for (std::uint32_t j = 0; j < ng; ++j) {
+    Hits<V::W> h;
+    int mask = intersect_w<V>(g[j], r, hit.t * gpu::RAIO_T_MARGIN, h);
+    while (mask) {
+      int k = __builtin_ctz(unsigned(mask));
+      mask &= mask - 1;
+      float tmax = hit.t * gpu::RAIO_T_MARGIN;  // lowered by earlier lanes?
+      if (h.ts[k] >= tmax * h.ds[k] || !(h.t[k] < tmax)) continue;
+      std::uint32_t i = g[j].prim[k];
+      if (!in_box<V>(scene.triangles[i], r, h.t[k])) continue;
+      if (!gpu::closer_hit(scene, h.t[k], i, hit)) continue;
+      hit.t = h.t[k];
+      hit.u = h.u[k];
+      hit.v = h.v[k];
+      hit.prim = i;
+    }
+  }
+}
+
+// list_any over a leaf's triangles.
+template <class V>
+inline bool leaf_any(const gpu::SceneView& scene, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
+                     float tmax) {
+  for (std::uint32_t j = 0; j < ng; ++j) {
+    Hits<V::W> h;
+    int mask = intersect_w<V>(g[j], r, tmax, h);
+    while (mask) {
+      int k = __builtin_ctz(unsigned(mask));
+      mask &= mask - 1;
+      if (in_box<V>(scene.triangles[g[j].prim[k]], r, h.t[k])) return true;
+    }
+  }
+  return false;
+}
+
+struct Entry {
+  std::uint32_t child;
+  float tnear;
+};
+
+// Visits children nearest first from the root node; Leaf(groups, n) returns true to stop.
+template <class V, class Tmax, class Leaf>
+inline void traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf leaf) {
+  constexpr int W = V::W;
+  Entry stack[W * gpu::RAIO_BVH_STACK];
+  int sp = 0;
+  std::uint32_t cur = 0;  // the node being opened
+  const TriW<W>* groups = d.groups.data();
+  const NodeW<W>* nodes = d.nodes.data();
+  while (true) {
+    const NodeW<W>& nd = nodes[cur];
+    alignas(4 * W) float tn[W];
+    int mask = box_w<V>(nd, r, tmax_of(), tn);
+    if (mask != 0) {
+      std::uint32_t c;
+      if ((mask & (mask - 1)) == 0) {
+        c = nd.child[__builtin_ctz(unsigned(mask))];  // one child: nothing to sort or push
+      } else {
+        // Push the hit children farthest first (insertion by decreasing tnear, straight
+        // onto the stack) and take the nearest at once.
+        int base = sp;
+        while (mask) {
+          int k = __builtin_ctz(unsigned(mask));
+          mask &= mask - 1;
+          Entry x{nd.child[k], tn[k]};
+          int j = sp++;
+          while (j > base && stack[j - 1].tnear < x.tnear) {
+            stack[j] = stack[j - 1];
+            --j;
+          }
+          stack[j] = x;
+        }
+        c = stack[--sp].child;
+      }
+      if (!(c & kLeafBit)) {
+        cur = c;
+        continue;
+      }
+      if (leaf(groups + (c & kFirstMask), (c & ~kLeafBit) >> kGroupShift)) return;
+    }
+    // Pop the next entry still in reach; leaves are tested right here.
+    while (true) {
+      if (sp == 0) return;
+      Entry e = stack[--sp];
+      if (e.tnear > tmax_of() * gpu::RAIO_SLAB_PAD) continue;
+      if (!(e.child & kLeafBit)) {
+        cur = e.child;
+        break;
+      }
+      if (leaf(groups + (e.child & kFirstMask), (e.child & ~kLeafBit) >> kGroupShift)) return;
+    }
+  }
+}
+
+// The two batch loops; the root box is the binary root's, tested as bvh_closest tests it.
+template <class V>
+inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::RayItem* rays,
+                          gpu::HitItem* hits, std::size_t n) {
+  const gpu::BvhNode& root = scene.nodes[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const gpu::RayItem& ray = rays[i];
+    gpu::HitItem hit{ray.tmax, 0.0f, 0.0f, gpu::RAIO_NO_HIT};
+    Ray<V> r = make_ray<V>(ray.origin, ray.dir);
+    if (gpu::intersect_box(r.org, r.inv_s, root.bmin, root.bmax, hit.t * gpu::RAIO_T_MARGIN) >= 0.0f)
+      traverse<V>(
+          d, r, [&] { return hit.t * gpu::RAIO_T_MARGIN; },
+          [&](const TriW<V::W>* g, std::uint32_t ng) {
+            leaf_closest<V>(scene, g, ng, r, hit);
+            return false;
+          });
+    hits[i] = hit;
+  }
+}
+
+template <class V>
+inline void any_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
+                      std::uint8_t* occluded, std::size_t n) {
+  const gpu::BvhNode& root = scene.nodes[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    const gpu::ShadowItem& s = shadows[i];
+    occluded[i] = 0;
+    if (!(s.tmax > 0.0f)) continue;
+    Ray<V> r = make_ray<V>(s.origin, s.dir);
+    float tmax = s.tmax * gpu::RAIO_T_MARGIN;
+    if (gpu::intersect_box(r.org, r.inv_s, root.bmin, root.bmax, tmax) < 0.0f) continue;
+    traverse<V>(
+        d, r, [&] { return tmax; },
+        [&](const TriW<V::W>* g, std::uint32_t ng) {
+          if (!leaf_any<V>(scene, g, ng, r, s.tmax)) return false;
+          occluded[i] = 1;
+          return true;
+        });
+  }
+}
+
+}  // namespace raio::cpu::kernels
