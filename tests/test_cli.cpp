@@ -120,3 +120,18 @@ TEST(Cli, BadInputFailsCleanly) {
                          "not writable");
   expect_clean_failure("render paper:f9 --backend cpu -o /proc/raio-test.png", "/proc/raio-test.png", "raio");
 }
+
+TEST(Cli, NoVulkanDriver) {
+  // A loader that finds no driver: --backend vulkan fails in one line, auto falls back to the CPU.
+  auto dir = raio::test::temp_dir("cli-novk");
+  const auto out = dir / "out.png";
+  ::setenv("VK_DRIVER_FILES", (dir / "no-such-icd.json").c_str(), 1);
+  ::setenv("VK_ICD_FILENAMES", (dir / "no-such-icd.json").c_str(), 1);
+  expect_clean_failure("render paper:f9 --width 16 --height 16 --backend vulkan -o " + out.string(), out, "vulkan");
+  auto r = run_raio("render paper:f9 --width 16 --height 16 --backend auto -o " + out.string());
+  ::unsetenv("VK_DRIVER_FILES");
+  ::unsetenv("VK_ICD_FILENAMES");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("raio: cpu"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out));
+}
