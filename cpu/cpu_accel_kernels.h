@@ -32,6 +32,7 @@ struct Ray {
   typename V::R o[3], inv[3];      // for boxes
   typename V::R rx[3], ry[3], rz[3];  // the shear rows of WatertightRay
   glm::vec3 org, dir, inv_s;
+  int near_off[3], far_off[3];  // float offsets of each axis' near and far planes in a node
 };
 
 template <class V>
@@ -47,33 +48,32 @@ inline Ray<V> make_ray(glm::vec3 org, glm::vec3 dir) {
     r.rx[a] = V::set1(wr.row_x[a]);
     r.ry[a] = V::set1(wr.row_y[a]);
     r.rz[a] = V::set1(wr.row_z[a]);
+    bool pos = r.inv_s[a] > 0.0f;  // safe_rcp never returns 0
+    r.near_off[a] = (pos ? a : 3 + a) * V::W;
+    r.far_off[a] = (pos ? 3 + a : a) * V::W;
   }
   return r;
 }
 
-// intersect_box over W children at once; returns the hit mask, tnear per lane in tn.
+// intersect_box over W children at once; returns the hit mask, tnear per lane in tn. The
+// near and far planes are picked once per ray by the sign of the inverse direction instead of
+// min/max per node (Williams et al.): for a box with lo <= hi (every BVH box) and a nonzero
+// inverse, rounding is monotone, so (lo - o) * inv <= (hi - o) * inv when inv > 0 and the
+// reverse when inv < 0, and the picked value is the one min/max would return, up to the sign
+// of a zero, which no comparison here or later sees.
 template <class V>
 inline int box_w(const NodeW<V::W>& nd, const Ray<V>& r, float tmax, float* tn_out) {
   using R = typename V::R;
-  R tnx, tfx, tn, tf;
+  const float* base = nd.lo[0];
+  R tn[3], tf[3];
   for (int a = 0; a < 3; ++a) {
-    R t0 = V::mul(V::sub(V::load(nd.lo[a]), r.o[a]), r.inv[a]);
-    R t1 = V::mul(V::sub(V::load(nd.hi[a]), r.o[a]), r.inv[a]);
-    R mn = V::min(t0, t1), mx = V::max(t0, t1);
-    if (a == 0) {
-      tnx = mn;
-      tfx = mx;
-    } else if (a == 1) {
-      tnx = V::max(tnx, mn);
-      tfx = V::min(tfx, mx);
-    } else {
-      tn = V::max(tnx, V::max(mn, V::zero()));
-      tf = V::min(tfx, V::min(mx, V::set1(tmax)));
-    }
+    tn[a] = V::mul(V::sub(V::load(base + r.near_off[a]), r.o[a]), r.inv[a]);
+    tf[a] = V::mul(V::sub(V::load(base + r.far_off[a]), r.o[a]), r.inv[a]);
   }
-  tf = V::mul(tf, V::set1(gpu::RAIO_SLAB_PAD));
-  V::store(tn_out, tn);
-  return V::movemask(V::cmple(tn, tf)) & ((1 << nd.n) - 1);
+  R tnear = V::max(V::max(tn[0], tn[1]), V::max(tn[2], V::zero()));
+  R tfar = V::mul(V::min(V::min(tf[0], tf[1]), V::min(tf[2], V::set1(tmax))), V::set1(gpu::RAIO_SLAB_PAD));
+  V::store(tn_out, tnear);
+  return V::movemask(V::cmple(tnear, tfar)) & ((1 << nd.n) - 1);
 }
 
 // Lane results, valid where intersect_w's mask has its bit set.
