@@ -28,33 +28,157 @@ layout(constant_id = RAIO_SPEC_FLAGS) const uint SPEC_FLAGS = 0u;
 layout(constant_id = RAIO_SPEC_LIGHT_COUNT) const uint SPEC_LIGHT_COUNT = 0u;
 layout(constant_id = RAIO_SPEC_HAS_OUTPUT_QUEUE) const bool SPEC_HAS_OUTPUT_QUEUE = false;
 
-layout(scalar, set = 0, binding = RAIO_BIND_TRIANGLES) readonly buffer Tris { Triangle triangles[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_NODES) readonly buffer Nodes { BvhNode nodes[]; };
+// Read-only scene data: texel fetches (see shared/bindings.h for why not storage buffers).
+layout(set = 0, binding = RAIO_BIND_TRIANGLES) uniform usamplerBuffer triangle_texels;
+layout(set = 0, binding = RAIO_BIND_NODES) uniform usamplerBuffer node_texels;
+layout(set = 0, binding = RAIO_BIND_MATERIALS) uniform usamplerBuffer material_texels;
 layout(scalar, set = 0, binding = RAIO_BIND_NORMALS) readonly buffer Norms { TriangleNormals normals[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_MATERIALS) readonly buffer Mats { Material materials[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_LIGHTS) readonly buffer Lights { Light lights[]; };
+layout(scalar, set = 0, binding = RAIO_BIND_LIGHTS) uniform Lights { Light lights[RAIO_MAX_LIGHTS]; };
 layout(scalar, set = 0, binding = RAIO_BIND_CAMERA) uniform CameraBlock { Camera camera; };
-layout(scalar, set = 0, binding = RAIO_BIND_FILM) buffer Film { vec4 film[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_AOV) buffer Aov { AovItem aov[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_RAYS_IN) buffer RaysIn { RayItem rays_in[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_RAYS_OUT) buffer RaysOut { RayItem rays_out[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_HITS) buffer Hits { HitItem hits[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_SHADOWS) buffer Shadows { ShadowItem shadows[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_COUNTERS) buffer Counters { uint counters[]; };
+
+// Wavefront buffers: written through storage bindings as whole 16-byte words (one store loop
+// per word on lavapipe instead of one per member), read by later passes through texel views.
+layout(set = 0, binding = RAIO_BIND_FILM) writeonly buffer Film { vec4 film[]; };
+layout(set = 0, binding = RAIO_BIND_AOV) writeonly buffer Aov { uvec4 aov_words[]; };
+layout(set = 0, binding = RAIO_BIND_RAYS_IN) writeonly buffer RaysIn { uvec4 rays_in_words[]; };
+layout(set = 0, binding = RAIO_BIND_RAYS_OUT) writeonly buffer RaysOut { uvec4 rays_out_words[]; };
+layout(set = 0, binding = RAIO_BIND_HITS) writeonly buffer Hits { uvec4 hit_words[]; };
+layout(set = 0, binding = RAIO_BIND_SHADOWS) writeonly buffer Shadows { uvec4 shadow_words[]; };
+layout(set = 0, binding = RAIO_BIND_COUNTERS) buffer Counters { uint counters[]; };
 layout(scalar, set = 0, binding = RAIO_BIND_DISPATCH) buffer Dispatch { uvec3 dispatch_args[]; };
+layout(set = 0, binding = RAIO_BIND_FILM_TEXELS) uniform usamplerBuffer film_texels;
+layout(set = 0, binding = RAIO_BIND_RAYS_IN_TEXELS) uniform usamplerBuffer ray_texels;
+layout(set = 0, binding = RAIO_BIND_HITS_TEXELS) uniform usamplerBuffer hit_texels;
+layout(set = 0, binding = RAIO_BIND_SHADOWS_TEXELS) uniform usamplerBuffer shadow_texels;
 
 layout(scalar, push_constant) uniform Push {
   FrameParams push_fp;
   PassParams pass;
 };
 
+// Three 16-byte words as vec3 + 32-bit field pairs: the shape of RayItem, ShadowItem and
+// Triangle (layout.h pins their offsets).
+#define RAIO_WORD_XYZ(w) uintBitsToFloat((w).xyz)
+#define RAIO_FETCH(tex, i) texelFetch(tex, int(i))
+
+Triangle raio_triangle(uint i) {
+  uvec4 a = RAIO_FETCH(triangle_texels, 3u * i);
+  uvec4 b = RAIO_FETCH(triangle_texels, 3u * i + 1u);
+  uvec4 c = RAIO_FETCH(triangle_texels, 3u * i + 2u);
+  Triangle t;
+  t.v0 = RAIO_WORD_XYZ(a);
+  t.id = a.w;
+  t.v1 = RAIO_WORD_XYZ(b);
+  t.material = b.w;
+  t.v2 = RAIO_WORD_XYZ(c);
+  t.pad = c.w;
+  return t;
+}
+
+BvhNode raio_node(uint i) {
+  uvec4 a = RAIO_FETCH(node_texels, 2u * i);
+  uvec4 b = RAIO_FETCH(node_texels, 2u * i + 1u);
+  BvhNode n;
+  n.bmin = RAIO_WORD_XYZ(a);
+  n.child_or_first = a.w;
+  n.bmax = RAIO_WORD_XYZ(b);
+  n.count = b.w;
+  return n;
+}
+
+Material raio_material(uint i) {
+  vec4 a = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i));
+  vec4 b = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i + 1u));
+  vec4 c = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i + 2u));
+  vec4 d = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i + 3u));
+  Material m;
+  m.diffuse = a.xyz;
+  m.shininess = a.w;
+  m.specular = b.xyz;
+  m.pad0 = b.w;
+  m.ambient = c.xyz;
+  m.pad1 = c.w;
+  m.mirror = d.xyz;
+  m.pad2 = d.w;
+  return m;
+}
+
 #define RAIO_SCENE_PARAMS
 #define RAIO_SCENE_ARGS
-#define RAIO_TRIANGLE(i) triangles[i]
-#define RAIO_NODE(i) nodes[i]
+#define RAIO_TRIANGLE(i) raio_triangle(i)
+#define RAIO_NODE(i) raio_node(i)
 #define RAIO_NORMALS(i) normals[i]
-#define RAIO_MATERIAL(i) materials[i]
+#define RAIO_MATERIAL(i) raio_material(i)
 #define RAIO_LIGHT(i) lights[i]
+
+RayItem ray_in(uint i) {
+  uvec4 a = RAIO_FETCH(ray_texels, 3u * i);
+  uvec4 b = RAIO_FETCH(ray_texels, 3u * i + 1u);
+  uvec4 c = RAIO_FETCH(ray_texels, 3u * i + 2u);
+  RayItem r;
+  r.origin = RAIO_WORD_XYZ(a);
+  r.tmax = uintBitsToFloat(a.w);
+  r.dir = RAIO_WORD_XYZ(b);
+  r.pixel = b.w;
+  r.throughput = RAIO_WORD_XYZ(c);
+  r.depth = c.w;
+  return r;
+}
+
+// Only the field occlude needs.
+uint ray_in_pixel(uint i) { return RAIO_FETCH(ray_texels, 3u * i + 1u).w; }
+
+HitItem hit_in(uint i) {
+  uvec4 a = RAIO_FETCH(hit_texels, i);
+  HitItem h;
+  h.t = uintBitsToFloat(a.x);
+  h.u = uintBitsToFloat(a.y);
+  h.v = uintBitsToFloat(a.z);
+  h.prim = a.w;
+  return h;
+}
+
+ShadowItem shadow_in(uint i) {
+  uvec4 a = RAIO_FETCH(shadow_texels, 3u * i);
+  uvec4 b = RAIO_FETCH(shadow_texels, 3u * i + 1u);
+  uvec4 c = RAIO_FETCH(shadow_texels, 3u * i + 2u);
+  ShadowItem s;
+  s.origin = RAIO_WORD_XYZ(a);
+  s.tmax = uintBitsToFloat(a.w);
+  s.dir = RAIO_WORD_XYZ(b);
+  s.pixel = b.w;
+  s.radiance = RAIO_WORD_XYZ(c);
+  s.pad = c.w;
+  return s;
+}
+
+vec4 film_in(uint i) { return uintBitsToFloat(RAIO_FETCH(film_texels, i)); }
+
+uvec4 word_of(vec3 v, float w) { return uvec4(floatBitsToUint(v), floatBitsToUint(w)); }
+uvec4 word_of(vec3 v, uint w) { return uvec4(floatBitsToUint(v), w); }
+
+#define RAIO_STORE_RAY(words, i, r)                    \
+  do {                                                 \
+    words[3u * (i)] = word_of((r).origin, (r).tmax);   \
+    words[3u * (i) + 1u] = word_of((r).dir, (r).pixel); \
+    words[3u * (i) + 2u] = word_of((r).throughput, (r).depth); \
+  } while (false)
+
+void store_ray_in(uint i, RayItem r) { RAIO_STORE_RAY(rays_in_words, i, r); }
+void store_ray_out(uint i, RayItem r) { RAIO_STORE_RAY(rays_out_words, i, r); }
+
+void store_hit(uint i, HitItem h) { hit_words[i] = uvec4(floatBitsToUint(vec3(h.t, h.u, h.v)), h.prim); }
+
+void store_shadow(uint i, ShadowItem s) {
+  shadow_words[3u * i] = word_of(s.origin, s.tmax);
+  shadow_words[3u * i + 1u] = word_of(s.dir, s.pixel);
+  shadow_words[3u * i + 2u] = word_of(s.radiance, s.pad);
+}
+
+void store_aov(uint i, AovItem a) {
+  aov_words[2u * i] = uvec4(floatBitsToUint(a.depth), a.primid, floatBitsToUint(a.normal.xy));
+  aov_words[2u * i + 1u] = uvec4(floatBitsToUint(a.normal.z), floatBitsToUint(a.albedo));
+}
 
 // The frame parameters with flags and light count made compile-time constants; the host
 // builds one pipeline per distinct value, so this equals push_fp.

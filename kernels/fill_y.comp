@@ -8,5 +8,6 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;
-  film[i].rgb += fill_color(f, i, false);
+  vec4 px = film_in(i);
+  film[i] = vec4(px.rgb + fill_color(f, i, false), px.w);
 }

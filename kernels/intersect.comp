@@ -8,6 +8,6 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
-  RayItem r = rays_in[i];
-  hits[i] = trace_closest(f, r.origin, r.dir, r.tmax);
+  RayItem r = ray_in(i);
+  store_hit(i, trace_closest(f, r.origin, r.dir, r.tmax));
 }

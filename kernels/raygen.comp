@@ -8,5 +8,5 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;
-  rays_in[i] = raygen_item(f, camera, i);
+  store_ray_in(i, raygen_item(f, camera, i));
 }

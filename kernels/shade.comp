@@ -10,34 +10,33 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
-  RayItem r = rays_in[i];
-  HitItem h = hits[i];
+  RayItem r = ray_in(i);
+  HitItem h = hit_in(i);
   uint local = r.pixel - f.tile_offset;
   bool want_aov = (f.flags & RAIO_FLAG_WRITE_AOV) != 0u && pass.writes_aov != 0u && f.sample_index == 0u &&
                   r.depth == 0u;
   if (h.prim == RAIO_NO_HIT) {
-    if (want_aov) aov[local] = aov_miss();
-    for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) {
-      ShadowItem sh;
-      sh.origin = vec3(0.0);
-      sh.tmax = 0.0;
-      sh.dir = vec3(0.0, 0.0, 1.0);
-      sh.pixel = r.pixel;
-      sh.radiance = vec3(0.0);
-      sh.pad = 0u;
-      shadows[i * SPEC_LIGHT_COUNT + l] = sh;
-    }
+    if (want_aov) store_aov(local, aov_miss());
+    ShadowItem sh;
+    sh.origin = vec3(0.0);
+    sh.tmax = 0.0;
+    sh.dir = vec3(0.0, 0.0, 1.0);
+    sh.pixel = r.pixel;
+    sh.radiance = vec3(0.0);
+    sh.pad = 0u;
+    for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) store_shadow(i * SPEC_LIGHT_COUNT + l, sh);
     return;
   }
   SurfacePoint s = surface_at(f, r, h);
-  film[local].rgb += shade_ambient(f, r, s);
-  for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) shadows[i * SPEC_LIGHT_COUNT + l] = shadow_item(r, s, l);
+  vec4 px = film_in(local);
+  film[local] = vec4(px.rgb + shade_ambient(f, r, s), px.w);
+  for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) store_shadow(i * SPEC_LIGHT_COUNT + l, shadow_item(r, s, l));
   if (SPEC_HAS_OUTPUT_QUEUE) {
     RayItem next;
     if (reflection_item(f, r, s, next)) {
       uint slot = atomicAdd(counters[RAIO_COUNTER_QUEUE + pass.bounce + 1u], 1u);
-      rays_out[slot] = next;
+      store_ray_out(slot, next);
     }
   }
-  if (want_aov) aov[local] = aov_item(h, s);
+  if (want_aov) store_aov(local, aov_item(h, s));
 }

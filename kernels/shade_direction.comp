@@ -8,6 +8,8 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
-  RayItem r = rays_in[i];
-  film[r.pixel - f.tile_offset].rgb += direction_color(r);
+  RayItem r = ray_in(i);
+  uint local = r.pixel - f.tile_offset;
+  vec4 px = film_in(local);
+  film[local] = vec4(px.rgb + direction_color(r), px.w);
 }

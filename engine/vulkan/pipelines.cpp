@@ -12,12 +12,19 @@
 
 namespace raio::vk {
 
+VkDescriptorType descriptor_type(std::uint32_t binding) {
+  switch (gpu::binding_kind(binding)) {
+    case gpu::RAIO_KIND_UNIFORM: return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    case gpu::RAIO_KIND_TEXELS: return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    default: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  }
+}
+
 Pipelines::Pipelines(const Context& ctx) : device_(ctx.device()) {
   std::vector<VkDescriptorSetLayoutBinding> bindings(gpu::RAIO_BINDING_COUNT);
   for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b) {
     bindings[b].binding = b;
-    bindings[b].descriptorType = b == gpu::RAIO_BIND_CAMERA ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
-                                                            : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[b].descriptorType = descriptor_type(b);
     bindings[b].descriptorCount = 1;
     bindings[b].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
   }

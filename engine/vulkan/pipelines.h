@@ -14,6 +14,9 @@ namespace raio::vk {
 
 class Context;
 
+// The descriptor type of a set-0 binding (kernels/shared/bindings.h: binding_kind).
+VkDescriptorType descriptor_type(std::uint32_t binding);
+
 struct SpecKey {
   std::string kernel;  // kernels/<kernel>.comp
   std::uint32_t flags = 0;

@@ -10,6 +10,7 @@
 #include "graph_recorder.h"
 #include "pipelines.h"
 #include "shared/bindings.h"
+#include "texel_view.h"
 #include "timestamps.h"
 #include "validation.h"
 #include "vk_check.h"
@@ -18,6 +19,10 @@ namespace raio::vk {
 namespace {
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+constexpr VkBufferUsageFlags kTexels = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+// Written by one pass, read by a later one through a texel view.
+constexpr VkBufferUsageFlags kWavefront = kStorage | kTexels;
+constexpr std::size_t kTexelBytes = 16;
 // Per tile pixel, every wavefront buffer: film, AOV, two ray queues, hits (+ shadows per light).
 constexpr std::size_t kPixelBytes = sizeof(glm::vec4) + sizeof(gpu::AovItem) + 2 * sizeof(gpu::RayItem) + sizeof(gpu::HitItem);
 // Samples per submit: bounds the timestamp pool and keeps 32-bit device totals from wrapping.
@@ -25,12 +30,14 @@ constexpr std::uint32_t kMaxSamplesPerSubmit = 64;
 
 struct SceneBuffers {
   Buffer triangles, nodes, normals, materials, lights;
+  TexelView triangle_texels, node_texels, material_texels;
   std::uint32_t triangle_count = 0, node_count = 0, light_count = 0;
   bool has_normals = false;
 };
 
 struct TileBuffers {
   Buffer film, aov, rays[2], hits, shadows;
+  TexelView film_texels, ray_texels[2], hit_texels, shadow_texels;
   std::size_t pixels = 0;
   std::uint32_t lights = 0;
 };
@@ -53,12 +60,16 @@ class VulkanBackend final : public Backend {
     fci.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
     RAIO_VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
 
-    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (gpu::RAIO_BINDING_COUNT - 1)},
-                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2}};
+    VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
+                                     {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
+                                     {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 0}};
+    for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b)
+      for (auto& sz : sizes)
+        if (sz.type == descriptor_type(b)) sz.descriptorCount += 2;  // two sets
     VkDescriptorPoolCreateInfo dpi{};
     dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
     dpi.maxSets = 2;
-    dpi.poolSizeCount = 2;
+    dpi.poolSizeCount = 3;
     dpi.pPoolSizes = sizes;
     RAIO_VK_CHECK(vkCreateDescriptorPool(ctx_.device(), &dpi, nullptr, &dpool_));
     VkDescriptorSetLayout layouts[2] = {pipelines_.set_layout(), pipelines_.set_layout()};
@@ -69,7 +80,8 @@ class VulkanBackend final : public Backend {
     dai.pSetLayouts = layouts;
     RAIO_VK_CHECK(vkAllocateDescriptorSets(ctx_.device(), &dai, sets_));
 
-    dummy_ = Buffer(ctx_, 256, kStorage, Placement::device);
+    dummy_ = Buffer(ctx_, 256, kWavefront | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::device);
+    dummy_texels_ = TexelView(ctx_, dummy_);
     camera_ = Buffer(ctx_, sizeof(gpu::Camera), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::host);
     counters_ = Buffer(ctx_, gpu::RAIO_COUNTER_WORDS * sizeof(std::uint32_t), kStorage, Placement::host);
     dispatch_ = Buffer(ctx_, gpu::RAIO_MAX_TRACKED_BOUNCES * sizeof(VkDispatchIndirectCommand),
@@ -94,6 +106,9 @@ class VulkanBackend final : public Backend {
     const std::size_t lights = std::max<std::uint32_t>(light_count, 1);
     // The largest per-pixel buffer must fit one descriptor range.
     std::size_t n = range / std::max(sizeof(gpu::RayItem), lights * sizeof(gpu::ShadowItem));
+    // And its texel view the texel limit.
+    n = std::min<std::size_t>(n, std::size_t(ctx_.limits().maxTexelBufferElements) * kTexelBytes /
+                                     std::max(sizeof(gpu::RayItem), lights * sizeof(gpu::ShadowItem)));
     n = std::min<std::size_t>(n, std::size_t(ctx_.limits().maxComputeWorkGroupCount[0]) * gpu::RAIO_WORKGROUP_SIZE);
     // And all of them together at most half the device-local heap (the scene needs the rest).
     const std::size_t per_pixel = kPixelBytes + lights * sizeof(gpu::ShadowItem);
@@ -103,12 +118,22 @@ class VulkanBackend final : public Backend {
 
   void load_scene(const PreparedScene& s) override {
     vkDeviceWaitIdle(ctx_.device());
+    { SceneBuffers old = std::move(scene_); }  // views go before their buffers
     scene_ = SceneBuffers{};
-    scene_.triangles = make_scene_buffer("triangles", s.triangles.data(), s.triangles.size() * sizeof(gpu::Triangle));
-    scene_.nodes = make_scene_buffer("bvh nodes", s.nodes.data(), s.nodes.size() * sizeof(gpu::BvhNode));
-    scene_.normals = make_scene_buffer("normals", s.normals.data(), s.normals.size() * sizeof(gpu::TriangleNormals));
-    scene_.materials = make_scene_buffer("materials", s.materials.data(), s.materials.size() * sizeof(gpu::Material));
-    scene_.lights = make_scene_buffer("lights", s.lights.data(), s.lights.size() * sizeof(gpu::Light));
+    scene_.triangles = make_scene_buffer("triangles", s.triangles.data(), s.triangles.size() * sizeof(gpu::Triangle), kTexels);
+    scene_.nodes = make_scene_buffer("bvh nodes", s.nodes.data(), s.nodes.size() * sizeof(gpu::BvhNode), kTexels);
+    scene_.normals =
+        make_scene_buffer("normals", s.normals.data(), s.normals.size() * sizeof(gpu::TriangleNormals), kStorage);
+    scene_.materials =
+        make_scene_buffer("materials", s.materials.data(), s.materials.size() * sizeof(gpu::Material), kTexels);
+    if (scene_.triangles) scene_.triangle_texels = TexelView(ctx_, scene_.triangles);
+    if (scene_.nodes) scene_.node_texels = TexelView(ctx_, scene_.nodes);
+    if (scene_.materials) scene_.material_texels = TexelView(ctx_, scene_.materials);
+    // A uniform block of RAIO_MAX_LIGHTS lights: the shader's static size, zeros past the scene's.
+    std::vector<gpu::Light> lights(gpu::RAIO_MAX_LIGHTS, gpu::Light{});
+    std::copy_n(s.lights.begin(), std::min<std::size_t>(s.lights.size(), gpu::RAIO_MAX_LIGHTS), lights.begin());
+    scene_.lights = make_scene_buffer("lights", lights.data(), lights.size() * sizeof(gpu::Light),
+                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     scene_.triangle_count = static_cast<std::uint32_t>(s.triangles.size());
     scene_.node_count = static_cast<std::uint32_t>(s.nodes.size());
     scene_.light_count = static_cast<std::uint32_t>(s.lights.size());
@@ -201,13 +226,15 @@ class VulkanBackend final : public Backend {
     }
   }
 
-  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes) {
+  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes, VkBufferUsageFlags usage) {
     if (bytes == 0) return {};
-    if (bytes > ctx_.limits().maxStorageBufferRange)
+    const std::size_t limit = usage == kTexels ? std::size_t(ctx_.limits().maxTexelBufferElements) * kTexelBytes
+                              : usage == kStorage ? ctx_.limits().maxStorageBufferRange
+                                                  : ctx_.limits().maxUniformBufferRange;
+    if (bytes > limit)
       throw Error("vulkan", std::string("scene ") + what + " take " + std::to_string(bytes) +
-                                " bytes, more than this device's maxStorageBufferRange of " +
-                                std::to_string(ctx_.limits().maxStorageBufferRange));
-    Buffer b(ctx_, bytes, kStorage, Placement::device);
+                                " bytes, more than this device allows for one binding (" + std::to_string(limit) + ")");
+    Buffer b(ctx_, bytes, usage, Placement::device);
     upload(ctx_, pool_, b, data, bytes);
     return b;
   }
@@ -217,11 +244,16 @@ class VulkanBackend final : public Backend {
     if (tile_.pixels < n || tile_.lights < lights) {
       vkDeviceWaitIdle(ctx_.device());
       const std::size_t l = std::max<std::uint32_t>(lights, 1);
-      tile_.film = Buffer(ctx_, n * sizeof(glm::vec4), kStorage, Placement::host);
+      { TileBuffers old = std::move(tile_); }  // views go before their buffers
+      tile_.film = Buffer(ctx_, n * sizeof(glm::vec4), kWavefront, Placement::host);
       tile_.aov = Buffer(ctx_, n * sizeof(gpu::AovItem), kStorage, Placement::host);
-      for (auto& r : tile_.rays) r = Buffer(ctx_, n * sizeof(gpu::RayItem), kStorage, Placement::device);
-      tile_.hits = Buffer(ctx_, n * sizeof(gpu::HitItem), kStorage, Placement::device);
-      tile_.shadows = Buffer(ctx_, n * l * sizeof(gpu::ShadowItem), kStorage, Placement::device);
+      for (auto& r : tile_.rays) r = Buffer(ctx_, n * sizeof(gpu::RayItem), kWavefront, Placement::device);
+      tile_.hits = Buffer(ctx_, n * sizeof(gpu::HitItem), kWavefront, Placement::device);
+      tile_.shadows = Buffer(ctx_, n * l * sizeof(gpu::ShadowItem), kWavefront, Placement::device);
+      tile_.film_texels = TexelView(ctx_, tile_.film);
+      for (int p = 0; p < 2; ++p) tile_.ray_texels[p] = TexelView(ctx_, tile_.rays[p]);
+      tile_.hit_texels = TexelView(ctx_, tile_.hits);
+      tile_.shadow_texels = TexelView(ctx_, tile_.shadows);
       tile_.pixels = n;
       tile_.lights = lights;
     }
@@ -231,12 +263,14 @@ class VulkanBackend final : public Backend {
 
   void write_sets() {
     auto or_dummy = [&](const Buffer& b) -> const Buffer& { return b ? b : dummy_; };
+    auto or_dummy_view = [&](const TexelView& v) { return v.get() ? v.get() : dummy_texels_.get(); };
     for (int p = 0; p < 2; ++p) {
       const Buffer* by_binding[gpu::RAIO_BINDING_COUNT] = {};
-      by_binding[gpu::RAIO_BIND_TRIANGLES] = &or_dummy(scene_.triangles);
-      by_binding[gpu::RAIO_BIND_NODES] = &or_dummy(scene_.nodes);
+      VkBufferView views[gpu::RAIO_BINDING_COUNT] = {};
+      views[gpu::RAIO_BIND_TRIANGLES] = or_dummy_view(scene_.triangle_texels);
+      views[gpu::RAIO_BIND_NODES] = or_dummy_view(scene_.node_texels);
       by_binding[gpu::RAIO_BIND_NORMALS] = &or_dummy(scene_.normals);
-      by_binding[gpu::RAIO_BIND_MATERIALS] = &or_dummy(scene_.materials);
+      views[gpu::RAIO_BIND_MATERIALS] = or_dummy_view(scene_.material_texels);
       by_binding[gpu::RAIO_BIND_LIGHTS] = &or_dummy(scene_.lights);
       by_binding[gpu::RAIO_BIND_CAMERA] = &camera_;
       by_binding[gpu::RAIO_BIND_FILM] = &tile_.film;
@@ -247,18 +281,27 @@ class VulkanBackend final : public Backend {
       by_binding[gpu::RAIO_BIND_SHADOWS] = &tile_.shadows;
       by_binding[gpu::RAIO_BIND_COUNTERS] = &counters_;
       by_binding[gpu::RAIO_BIND_DISPATCH] = &dispatch_;
+      views[gpu::RAIO_BIND_FILM_TEXELS] = tile_.film_texels.get();
+      views[gpu::RAIO_BIND_RAYS_IN_TEXELS] = tile_.ray_texels[p].get();
+      views[gpu::RAIO_BIND_HITS_TEXELS] = tile_.hit_texels.get();
+      views[gpu::RAIO_BIND_SHADOWS_TEXELS] = tile_.shadow_texels.get();
       VkDescriptorBufferInfo infos[gpu::RAIO_BINDING_COUNT];
       VkWriteDescriptorSet writes[gpu::RAIO_BINDING_COUNT];
       for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b) {
-        infos[b] = {by_binding[b]->get(), 0, by_binding[b]->size()};
         writes[b] = {};
         writes[b].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
         writes[b].dstSet = sets_[p];
         writes[b].dstBinding = b;
         writes[b].descriptorCount = 1;
-        writes[b].descriptorType =
-            b == gpu::RAIO_BIND_CAMERA ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[b].pBufferInfo = &infos[b];
+        writes[b].descriptorType = descriptor_type(b);
+        if (writes[b].descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
+          if (!views[b]) throw Error("vulkan", "binding " + std::to_string(b) + " has no texel view");
+          writes[b].pTexelBufferView = &views[b];
+        } else {
+          if (!by_binding[b]) throw Error("vulkan", "binding " + std::to_string(b) + " has no buffer");
+          infos[b] = {by_binding[b]->get(), 0, by_binding[b]->size()};
+          writes[b].pBufferInfo = &infos[b];
+        }
       }
       vkUpdateDescriptorSets(ctx_.device(), gpu::RAIO_BINDING_COUNT, writes, 0, nullptr);
     }
@@ -302,6 +345,7 @@ class VulkanBackend final : public Backend {
   VkDescriptorPool dpool_ = VK_NULL_HANDLE;
   VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   Buffer dummy_, camera_, counters_, dispatch_;
+  TexelView dummy_texels_;
   SceneBuffers scene_;
   TileBuffers tile_;
   bool sets_dirty_ = true;

@@ -13,21 +13,47 @@ RAIO_CONST uint RAIO_WORKGROUP_SIZE = 64u;
 
 // Set 0 bindings. Every binding is always written (absent buffers get a small dummy), so one
 // descriptor set layout serves every kernel.
-RAIO_CONST uint RAIO_BIND_TRIANGLES = 0u;
-RAIO_CONST uint RAIO_BIND_NODES = 1u;
-RAIO_CONST uint RAIO_BIND_NORMALS = 2u;
-RAIO_CONST uint RAIO_BIND_MATERIALS = 3u;
-RAIO_CONST uint RAIO_BIND_LIGHTS = 4u;
+//
+// How a binding is read decides lavapipe's speed more than anything else: it turns a storage
+// buffer access into a loop over the 8 lanes with a branch per lane and per component (bounds
+// and execution mask), while a texel fetch or a uniform-buffer load is a branch-free gather.
+// So everything a kernel only reads is a uniform texel buffer of RGBA32UI texels (16 bytes;
+// the records of layout.h are multiples of 16 bytes, floats travel as their bits), or a uniform
+// buffer when its size is bounded; storage buffers are left for writes and atomics. A wavefront
+// buffer that one pass writes and a later one reads has both: a storage binding and a texel
+// view of the same VkBuffer.
+RAIO_CONST uint RAIO_BIND_TRIANGLES = 0u;  // texels: 3 per Triangle
+RAIO_CONST uint RAIO_BIND_NODES = 1u;      // texels: 2 per BvhNode
+RAIO_CONST uint RAIO_BIND_NORMALS = 2u;    // storage (36-byte records, read once per hit)
+RAIO_CONST uint RAIO_BIND_MATERIALS = 3u;  // texels: 4 per Material
+RAIO_CONST uint RAIO_BIND_LIGHTS = 4u;     // uniform: Light[RAIO_MAX_LIGHTS]
 RAIO_CONST uint RAIO_BIND_CAMERA = 5u;  // uniform: FrameParams + Camera exceed 128 B of push
 RAIO_CONST uint RAIO_BIND_FILM = 6u;
 RAIO_CONST uint RAIO_BIND_AOV = 7u;
-RAIO_CONST uint RAIO_BIND_RAYS_IN = 8u;   // the queue this bounce consumes
+RAIO_CONST uint RAIO_BIND_RAYS_IN = 8u;   // the queue this bounce consumes (raygen fills it)
 RAIO_CONST uint RAIO_BIND_RAYS_OUT = 9u;  // the queue shade appends mirror rays to
 RAIO_CONST uint RAIO_BIND_HITS = 10u;
 RAIO_CONST uint RAIO_BIND_SHADOWS = 11u;
 RAIO_CONST uint RAIO_BIND_COUNTERS = 12u;
 RAIO_CONST uint RAIO_BIND_DISPATCH = 13u;  // VkDispatchIndirectCommand per bounce
-RAIO_CONST uint RAIO_BINDING_COUNT = 14u;
+// Texel views of the wavefront buffers above, for the passes that read them.
+RAIO_CONST uint RAIO_BIND_FILM_TEXELS = 14u;     // 1 per pixel
+RAIO_CONST uint RAIO_BIND_RAYS_IN_TEXELS = 15u;  // 3 per RayItem
+RAIO_CONST uint RAIO_BIND_HITS_TEXELS = 16u;     // 1 per HitItem
+RAIO_CONST uint RAIO_BIND_SHADOWS_TEXELS = 17u;  // 3 per ShadowItem
+RAIO_CONST uint RAIO_BINDING_COUNT = 18u;
+
+// Descriptor kind of each binding, for the host's layout and writes.
+RAIO_CONST uint RAIO_KIND_STORAGE = 0u;
+RAIO_CONST uint RAIO_KIND_UNIFORM = 1u;
+RAIO_CONST uint RAIO_KIND_TEXELS = 2u;  // uniform texel buffer, VK_FORMAT_R32G32B32A32_UINT
+
+RAIO_FN uint binding_kind(uint b) {
+  if (b == RAIO_BIND_TRIANGLES || b == RAIO_BIND_NODES || b == RAIO_BIND_MATERIALS || b >= RAIO_BIND_FILM_TEXELS)
+    return RAIO_KIND_TEXELS;
+  if (b == RAIO_BIND_LIGHTS || b == RAIO_BIND_CAMERA) return RAIO_KIND_UNIFORM;
+  return RAIO_KIND_STORAGE;
+}
 
 // Specialization constants: the frame's flags and light count become compile-time constants,
 // so the JIT drops BVH, normal, AOV and shadow code a scene does not use.
