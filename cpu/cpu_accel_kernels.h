@@ -19,8 +19,8 @@
 //   zeros and every rounded value come out as there;
 // - within a leaf, lanes are accepted in list order with list_closest's bound: the SIMD test
 //   runs against the bound at the start of the group, and each candidate lane is re-checked
-//   against the bound as lowered by the lanes before it; then hit_in_box (same operations,
-//   with the ray's safe inverse computed once) and the shared tie rule.
+//   against the bound as lowered by the lanes before it; hit_in_box runs lane-wise (same
+//   operations, in_box_w) and ties go through the shared closer_hit.
 #pragma once
 #include "cpu_accel_layout.h"
 #include "kernels/shared/traverse.h"
@@ -91,7 +91,30 @@ inline typename V::R shear_dot(const typename V::R a[3], const typename V::R row
   return V::add(V::add(V::mul(a[0], row[0]), V::mul(a[1], row[1])), V::mul(a[2], row[2]));
 }
 
-// Bit k set iff intersect_watertight(wr, org, lane k's vertices, tmax) returns true.
+// hit_in_box for every lane at once, from the group's own copy of the vertices (the scalar
+// version would fetch each Triangle): the same operations, with glm's operand order for min and
+// max (glm::min(x, y) = y < x ? y : x = min_ps(y, x); likewise max), so even zero signs agree.
+template <class V>
+inline int in_box_w(const TriW<V::W>& g, const Ray<V>& r, typename V::R t) {
+  using R = typename V::R;
+  R tb = V::mul(t, V::set1(gpu::RAIO_T_MARGIN));
+  R tn[3], tf[3];
+  for (int a = 0; a < 3; ++a) {
+    R v0 = V::load(g.v[a]), v1 = V::load(g.v[3 + a]), v2 = V::load(g.v[6 + a]);
+    R lo = V::min(v2, V::min(v1, v0));
+    R hi = V::max(v2, V::max(v1, v0));
+    R t0 = V::mul(V::sub(lo, r.o[a]), r.inv[a]);
+    R t1 = V::mul(V::sub(hi, r.o[a]), r.inv[a]);
+    tn[a] = V::min(t1, t0);
+    tf[a] = V::max(t1, t0);
+  }
+  R tnear = V::max(V::max(V::zero(), tn[2]), V::max(tn[1], tn[0]));
+  R tfar = V::mul(V::min(V::min(tb, tf[2]), V::min(tf[1], tf[0])), V::set1(gpu::RAIO_SLAB_PAD));
+  return V::movemask(V::cmple(tnear, tfar));
+}
+
+// Bit k set iff intersect_watertight(wr, org, lane k's vertices, tmax) and hit_in_box return
+// true.
 template <class V>
 inline int intersect_w(const TriW<V::W>& g, const Ray<V>& r, float tmax, Hits<V::W>& out) {
   using R = typename V::R;
@@ -127,21 +150,14 @@ inline int intersect_w(const TriW<V::W>& g, const Ray<V>& r, float tmax, Hits<V:
   if (rej == kAll) return 0;
   R inv = V::div(V::set1(1.0f), det);
   R t = V::mul(tt, inv);
-  R accept = V::band(V::cmpgt(t, zero), V::cmplt(t, tm));
+  int hit = V::movemask(V::band(V::cmpgt(t, zero), V::cmplt(t, tm))) & ~rej;
+  if (hit == 0) return 0;
   V::store(out.t, t);
   V::store(out.u, V::mul(ev, inv));
   V::store(out.v, V::mul(ew, inv));
   V::store(out.ts, ts);
   V::store(out.ds, ds);
-  return V::movemask(accept) & ~rej;
-}
-
-// hit_in_box with the ray's safe inverse precomputed: the same operations.
-template <class V>
-inline bool in_box(const gpu::Triangle& tri, const Ray<V>& r, float t) {
-  glm::vec3 lo = glm::min(glm::min(tri.v0, tri.v1), tri.v2);
-  glm::vec3 hi = glm::max(glm::max(tri.v0, tri.v1), tri.v2);
-  return gpu::intersect_box(r.org, r.inv_s, lo, hi, t * gpu::RAIO_T_MARGIN) >= 0.0f;
+  return hit & in_box_w<V>(g, r, t);
 }
 
 // list_closest over a leaf's triangles, in their list order.
@@ -157,7 +173,6 @@ inline void leaf_closest(const gpu::SceneView& scene, const TriW<V::W>* g, std::
       float tmax = hit.t * gpu::RAIO_T_MARGIN;  // lowered by earlier lanes?
       if (h.ts[k] >= tmax * h.ds[k] || !(h.t[k] < tmax)) continue;
       std::uint32_t i = g[j].prim[k];
-      if (!in_box<V>(scene.triangles[i], r, h.t[k])) continue;
       if (!gpu::closer_hit(scene, h.t[k], i, hit)) continue;
       hit.t = h.t[k];
       hit.u = h.u[k];
@@ -169,16 +184,11 @@ inline void leaf_closest(const gpu::SceneView& scene, const TriW<V::W>* g, std::
 
 // list_any over a leaf's triangles.
 template <class V>
-inline bool leaf_any(const gpu::SceneView& scene, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
+inline bool leaf_any(const gpu::SceneView&, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
                      float tmax) {
   for (std::uint32_t j = 0; j < ng; ++j) {
     Hits<V::W> h;
-    int mask = intersect_w<V>(g[j], r, tmax, h);
-    while (mask) {
-      int k = __builtin_ctz(unsigned(mask));
-      mask &= mask - 1;
-      if (in_box<V>(scene.triangles[g[j].prim[k]], r, h.t[k])) return true;
-    }
+    if (intersect_w<V>(g[j], r, tmax, h)) return true;
   }
   return false;
 }

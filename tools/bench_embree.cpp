@@ -31,6 +31,9 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr std::size_t kBatch = 4096;  // rays per task, as the CPU backend batches them
+// --only raio|embree runs one side alone (for perf); its ratios are then meaningless.
+std::string g_only;
+std::vector<int> g_threads = {1, 2};  // --threads N runs one count only
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -255,7 +258,7 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
   std::vector<gpu::HitItem> hits(w.primary.size());
   std::vector<unsigned> e1(w.primary.size()), e16(w.primary.size());
   std::vector<std::uint8_t> ro(w.shadow.size()), eo1(w.shadow.size()), eo16(w.shadow.size());
-  for (int threads : {1, 2}) {
+  for (int threads : g_threads) {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     std::vector<double> t_raio, t_e1, t_e16, s_raio, s_e1, s_e16;
     for (int r = 0; r < reps + 1; ++r) {  // the first round warms caches and is dropped
@@ -264,12 +267,15 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
         f();
         if (r > 0) out.push_back(ms_since(s));
       };
-      time([&] { raio_intersect(w, hits); }, t_raio);
-      time([&] { embree_intersect1(e, w, e1); }, t_e1);
-      time([&] { embree_intersect16(e, w, e16); }, t_e16);
-      time([&] { raio_occluded(w, ro); }, s_raio);
-      time([&] { embree_occluded1(e, w, eo1); }, s_e1);
-      time([&] { embree_occluded16(e, w, eo16); }, s_e16);
+      bool raio = g_only != "embree", emb = g_only != "raio";
+      if (raio) time([&] { raio_intersect(w, hits); }, t_raio);
+      if (emb) time([&] { embree_intersect1(e, w, e1); }, t_e1);
+      if (emb) time([&] { embree_intersect16(e, w, e16); }, t_e16);
+      if (raio) time([&] { raio_occluded(w, ro); }, s_raio);
+      if (emb) time([&] { embree_occluded1(e, w, eo1); }, s_e1);
+      if (emb) time([&] { embree_occluded16(e, w, eo16); }, s_e16);
+      for (auto* v : {&t_raio, &t_e1, &t_e16, &s_raio, &s_e1, &s_e16})
+        if (v->empty()) v->push_back(1.0);
     }
     auto mrays = [](std::size_t n, double ms) { return double(n) / ms / 1000.0; };
     double pr = median(t_raio), p1 = median(t_e1), p16 = median(t_e16);
@@ -352,8 +358,10 @@ int main(int argc, char** argv) {
       else if (a == "--height") height = std::uint32_t(std::stoul(next()));
       else if (a == "--reps") reps = std::max(1, std::stoi(next()));
       else if (a == "--crossover") cross = true;
+      else if (a == "--only") g_only = next();
+      else if (a == "--threads") g_threads = {std::stoi(next())};
       else if (a == "--help") {
-        std::printf("bench_embree [--width W] [--height H] [--reps R] SCENE... | --crossover\n");
+        std::printf("bench_embree [--width W] [--height H] [--reps R] [--threads N] [--only raio|embree] SCENE... | --crossover\n");
         return 0;
       } else scenes.push_back(a);
     }
