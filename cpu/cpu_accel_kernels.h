@@ -215,6 +215,14 @@ inline void traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf 
       std::uint32_t c;
       if ((mask & (mask - 1)) == 0) {
         c = nd.child[__builtin_ctz(unsigned(mask))];  // one child: nothing to sort or push
+      } else if (__builtin_popcount(unsigned(mask)) == 2) {
+        // Two, the common case: one compare, no loop.
+        int k0 = __builtin_ctz(unsigned(mask));
+        int k1 = __builtin_ctz(unsigned(mask & (mask - 1)));
+        bool first_near = tn[k0] <= tn[k1];
+        int kn = first_near ? k0 : k1, kf = first_near ? k1 : k0;
+        stack[sp++] = Entry{nd.child[kf], tn[kf]};
+        c = nd.child[kn];
       } else {
         // Push the hit children farthest first (insertion by decreasing tnear, straight
         // onto the stack) and take the nearest at once.
