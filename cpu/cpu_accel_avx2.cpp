@@ -47,17 +47,18 @@ struct Avx2V {
 }  // namespace raio::cpu
 
 #include "cpu_accel_kernels.h"
+#include "cpu_accel_packet.h"
 
 namespace raio::cpu {
 
 void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
                           gpu::HitItem* hits, std::size_t n) {
-  kernels::closest_batch<Avx2V>(a, scene, rays, hits, n);
+  kernels::closest_packets<Avx2V>(a, scene, rays, hits, n);
 }
 
 void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
                          std::uint8_t* occluded, std::size_t n) {
-  kernels::any_batch<Avx2V>(a, scene, shadows, occluded, n);
+  kernels::any_packets<Avx2V>(a, scene, shadows, occluded, n);
 }
 
 }  // namespace raio::cpu
