@@ -35,9 +35,9 @@ struct Ray {
   int near_off[3], far_off[3];  // float offsets of each axis' near and far planes in a node
 };
 
+// Filled in place: the struct is large (15 vectors) and a copy per ray shows in profiles.
 template <class V>
-inline Ray<V> make_ray(glm::vec3 org, glm::vec3 dir) {
-  Ray<V> r;
+inline void init_ray(Ray<V>& r, glm::vec3 org, glm::vec3 dir) {
   gpu::WatertightRay wr = gpu::watertight_setup(dir);
   r.org = org;
   r.dir = dir;
@@ -52,7 +52,6 @@ inline Ray<V> make_ray(glm::vec3 org, glm::vec3 dir) {
     r.near_off[a] = (pos ? a : 3 + a) * V::W;
     r.far_off[a] = (pos ? 3 + a : a) * V::W;
   }
-  return r;
 }
 
 // intersect_box over W children at once; returns the hit mask, tnear per lane in tn. The
@@ -260,17 +259,18 @@ inline void traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf 
   }
 }
 
-// The two batch loops; the root box is the binary root's, tested as bvh_closest tests it.
+// The two batch loops. bvh_closest tests the binary root's box first; that test is left out
+// here, since the wide root's children lie inside that box and a ray that misses it misses
+// them too (the slab test is monotone in the box).
 template <class V>
 inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::RayItem* rays,
                           gpu::HitItem* hits, std::size_t n) {
-  const gpu::BvhNode& root = scene.nodes[0];
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::RayItem& ray = rays[i];
     gpu::HitItem hit{ray.tmax, 0.0f, 0.0f, gpu::RAIO_NO_HIT};
-    Ray<V> r = make_ray<V>(ray.origin, ray.dir);
-    if (gpu::intersect_box(r.org, r.inv_s, root.bmin, root.bmax, hit.t * gpu::RAIO_T_MARGIN) >= 0.0f)
-      traverse<V>(
+    Ray<V> r;
+    init_ray<V>(r, ray.origin, ray.dir);
+    traverse<V>(
           d, r, [&] { return hit.t * gpu::RAIO_T_MARGIN; },
           [&](const TriW<V::W>* g, std::uint32_t ng) {
             leaf_closest<V>(scene, g, ng, r, hit);
@@ -283,14 +283,13 @@ inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, co
 template <class V>
 inline void any_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
                       std::uint8_t* occluded, std::size_t n) {
-  const gpu::BvhNode& root = scene.nodes[0];
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::ShadowItem& s = shadows[i];
     occluded[i] = 0;
     if (!(s.tmax > 0.0f)) continue;
-    Ray<V> r = make_ray<V>(s.origin, s.dir);
+    Ray<V> r;
+    init_ray<V>(r, s.origin, s.dir);
     float tmax = s.tmax * gpu::RAIO_T_MARGIN;
-    if (gpu::intersect_box(r.org, r.inv_s, root.bmin, root.bmax, tmax) < 0.0f) continue;
     traverse<V>(
         d, r, [&] { return tmax; },
         [&](const TriW<V::W>* g, std::uint32_t ng) {

@@ -136,7 +136,6 @@ template <class V>
 inline void closest_packets(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::RayItem* rays,
                             gpu::HitItem* hits, std::size_t n) {
   constexpr int P = V::W;
-  const gpu::BvhNode& root = scene.nodes[0];
   std::size_t i = 0;
   for (; i + P <= n; i += P) {
     if (!coherent<P>(rays + i)) {
@@ -146,16 +145,13 @@ inline void closest_packets(const AccelW<V::W>& d, const gpu::SceneView& scene, 
     Ray<V> r[P];
     gpu::HitItem h[P];
     alignas(4 * P) float tmax[P];
-    int live = 0;
     for (int l = 0; l < P; ++l) {
       const gpu::RayItem& ray = rays[i + l];
       h[l] = gpu::HitItem{ray.tmax, 0.0f, 0.0f, gpu::RAIO_NO_HIT};
-      r[l] = make_ray<V>(ray.origin, ray.dir);
+      init_ray<V>(r[l], ray.origin, ray.dir);
       tmax[l] = h[l].t * gpu::RAIO_T_MARGIN;
-      if (gpu::intersect_box(r[l].org, r[l].inv_s, root.bmin, root.bmax, tmax[l]) >= 0.0f) live |= 1 << l;
     }
-    if (live)
-      packet_traverse<V>(d, r, tmax, live, [&](const TriW<V::W>* g, std::uint32_t ng, int l) {
+    packet_traverse<V>(d, r, tmax, (1 << P) - 1, [&](const TriW<V::W>* g, std::uint32_t ng, int l) {
         leaf_closest<V>(scene, g, ng, r[l], h[l]);
         tmax[l] = h[l].t * gpu::RAIO_T_MARGIN;
         return false;
@@ -169,7 +165,6 @@ template <class V>
 inline void any_packets(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
                         std::uint8_t* occluded, std::size_t n) {
   constexpr int P = V::W;
-  const gpu::BvhNode& root = scene.nodes[0];
   std::size_t i = 0;
   for (; i + P <= n; i += P) {
     if (!coherent<P>(shadows + i)) {
@@ -182,10 +177,9 @@ inline void any_packets(const AccelW<V::W>& d, const gpu::SceneView& scene, cons
     for (int l = 0; l < P; ++l) {
       const gpu::ShadowItem& s = shadows[i + l];
       occluded[i + l] = 0;
-      r[l] = make_ray<V>(s.origin, s.dir);
+      init_ray<V>(r[l], s.origin, s.dir);
       tmax[l] = s.tmax * gpu::RAIO_T_MARGIN;
-      if (s.tmax > 0.0f && gpu::intersect_box(r[l].org, r[l].inv_s, root.bmin, root.bmax, tmax[l]) >= 0.0f)
-        live |= 1 << l;
+      if (s.tmax > 0.0f) live |= 1 << l;
     }
     if (live)
       packet_traverse<V>(d, r, tmax, live, [&](const TriW<V::W>* g, std::uint32_t ng, int l) {
