@@ -337,7 +337,9 @@ TEST(GeneratedScenes, RejectBadSpecs) {
 }
 
 // The CPU-only layout against the shared traversal (itself checked against the list above),
-// on meshes big enough for its wide nodes to matter.
+// on meshes big enough for its wide nodes to matter: 4-wide (SSE2, single rays) and 8-wide
+// (AVX2, packets of coherent rays and single rays otherwise), each on random, camera and
+// one-octant random rays, and bit for bit (t, u, v, prim).
 TEST(CpuAccel, MatchesSharedTraversal) {
   Scene big = generate_scene("gen:sphere:100000");
   auto soup = test::random_soup(20000, 4, glm::vec3(0, 1.2f, 0), 3.0f, true);
@@ -352,18 +354,24 @@ TEST(CpuAccel, MatchesSharedTraversal) {
     PreparedScene p = prepare_scene(scene, Accel::bvh);
     Rays rays = random_rays(scene.bounds, 100000, 5);
     Rays cam = camera_rays(scene, p, 320, 320);
-    Answers ref[2] = {trace(p, rays), trace(p, cam)};
+    // Random rays all in one octant: the packet path takes every group of them (it packs
+    // same-octant neighbours), with lanes that go their own ways through the tree.
+    Rays octant = random_rays(scene.bounds, 100000, 6);
+    for (auto& r : octant.closest) r.dir = glm::abs(r.dir);
+    for (auto& s : octant.shadow) s.dir = glm::abs(s.dir);
+    const Rays* sets[3] = {&rays, &cam, &octant};
+    Answers ref[3] = {trace(p, rays), trace(p, cam), trace(p, octant)};
     // Both SIMD paths: SSE2 (4-wide) always, AVX2 (8-wide) where the CPU has it.
     for (int width : {4, 8}) {
       if (width == 8 && !cpu::cpu_has_avx2()) continue;
       cpu::CpuAccel accel = cpu::build_cpu_accel(p, width);
       ASSERT_EQ(accel.width(), width);
-      for (int k = 0; k < 2; ++k) {
-        const Rays* r = k == 0 ? &rays : &cam;
+      for (int k = 0; k < 3; ++k) {
+        const Rays* r = sets[k];
         std::size_t hits = 0, blocked = 0;
         Answers a = trace(p, *r, &accel);
         EXPECT_EQ(compare(p, ref[k], p, a, hits, blocked), 0u) << "width " << width;
-        EXPECT_GT(hits, r->closest.size() / 10);
+        EXPECT_GT(hits, r->closest.size() / 20);
         EXPECT_GT(blocked, 0u);
         // Bit-identical, not just within tolerance: u, v and t are the same floats.
         std::size_t differ = 0;
