@@ -3,11 +3,12 @@
 // intersect: closest hit of every live ray of this bounce's queue.
 #include "bindings.glsl"
 #include "shared/stages.h"
+#include "lane_traverse.glsl"
 
 void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
   RayItem r = ray_in(i);
-  store_hit(i, trace_closest(f, r.origin, r.dir, r.tmax));
+  store_hit(i, trace_closest_lanes(f, r.origin, r.dir, r.tmax));
 }

@@ -7,6 +7,7 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "bindings.glsl"
 #include "shared/stages.h"
+#include "lane_traverse.glsl"
 
 void main() {
   FrameParams f = frame_params();
@@ -20,7 +21,7 @@ void main() {
       ShadowItem sh = shadow_in(i * SPEC_LIGHT_COUNT + l);
       if (sh.tmax > 0.0) {
         ++tested;
-        if (!trace_any(f, sh.origin, sh.dir, sh.tmax)) {
+        if (!trace_any_lanes(f, sh.origin, sh.dir, sh.tmax)) {
           px.rgb += sh.radiance;
           lit = true;
         }

@@ -1,0 +1,142 @@
+// BVH traversal shaped for lavapipe's execution model. lavapipe runs a shader as 8-wide SIMD
+// code under execution masks: both sides of every `if` execute whatever the lanes chose and a
+// loop runs until its last lane leaves, so the cost of one traversal step is every instruction
+// in the loop body, on every step. The shared traversal (shared/traverse.h) fetches a node,
+// then both children, and fetches a node again to re-test it when popped; here a step fetches
+// only the two children (siblings are adjacent, so four consecutive texels), a popped entry is
+// re-tested from the entry distance kept on the stack, the per-triangle box check reuses the
+// ray's inverse direction, and the closest hit's Triangle.id is kept rather than fetched.
+//
+// The results are the shared traversal's, bit for bit: every test is made with the same
+// functions and operands (intersect_watertight / intersect_mt_epsilon, intersect_box with
+// safe_inverse(dir), the same tmax * RAIO_T_MARGIN bounds and the same tie rule), and the
+// closest hit does not depend on the order triangles are tested in (see shared/traverse.h).
+// Needs RAIO_NODE / RAIO_TRIANGLE from bindings.glsl and shared/stages.h included before.
+// (A packet variant that walks one node sequence per subgroup was measured: slower, since
+// lavapipe's votes are per-lane loops and a texel fetch costs the same at one address.)
+
+// The shared intersect_one with safe_inverse(dir) passed in: the same values, three
+// divisions fewer per test.
+bool lane_intersect_one(Triangle tri, WatertightRay wr, vec3 org, vec3 dir, vec3 inv, float tmax, bool mt,
+                        out vec3 tuv) {
+  bool hit = mt ? intersect_mt_epsilon(org, dir, tri.v0, tri.v1, tri.v2, tmax, tuv)
+                : intersect_watertight(wr, org, tri.v0, tri.v1, tri.v2, tmax, tuv);
+  vec3 lo = min(min(tri.v0, tri.v1), tri.v2);
+  vec3 hi = max(max(tri.v0, tri.v1), tri.v2);
+  return hit && intersect_box(org, inv, lo, hi, tuv.x * RAIO_T_MARGIN) >= 0.0;
+}
+
+// The stack, one entry per level at most (the builder bounds depth by 60). An entry is a node
+// reference as its parent stores it (child_or_first, count) and the entry distance of its box.
+// Globals, not locals passed inout: glslang copies inout arrays in and out at every call.
+uint lane_stack_ref[RAIO_BVH_STACK];
+uint lane_stack_count[RAIO_BVH_STACK];
+float lane_stack_tnear[RAIO_BVH_STACK];
+
+// One step at an interior node whose children are (ref, ref + 1): go to the child the ray
+// enters (both: the nearer, the other pushed). False: neither, pop.
+bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, float bound) {
+  BvhNode l = RAIO_NODE(ref);
+  BvhNode r = RAIO_NODE(ref + 1u);
+  float tl = intersect_box(org, inv, l.bmin, l.bmax, bound);
+  float tr = intersect_box(org, inv, r.bmin, r.bmax, bound);
+  bool near_l = tl >= 0.0 && (tr < 0.0 || tl <= tr);
+  if (tl >= 0.0 && tr >= 0.0) {
+    lane_stack_ref[sp] = near_l ? r.child_or_first : l.child_or_first;
+    lane_stack_count[sp] = near_l ? r.count : l.count;
+    lane_stack_tnear[sp] = near_l ? tr : tl;
+    ++sp;
+  }
+  ref = near_l ? l.child_or_first : r.child_or_first;
+  count = near_l ? l.count : r.count;
+  return tl >= 0.0 || tr >= 0.0;
+}
+
+// Pops the next entry still within the bound. Its box's exit distance was within the bound
+// when pushed and the bound only shrinks, so comparing the entry distance alone gives what
+// testing the box again would (min commutes with the rounded scaling by RAIO_SLAB_PAD).
+bool lane_pop(inout int sp, inout uint ref, inout uint count, float bound) {
+  float limit = bound * RAIO_SLAB_PAD;
+  while (sp > 0) {
+    --sp;
+    if (lane_stack_tnear[sp] <= limit) {
+      ref = lane_stack_ref[sp];
+      count = lane_stack_count[sp];
+      return true;
+    }
+  }
+  return false;
+}
+
+HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
+  HitItem hit;
+  hit.t = tmax;
+  hit.u = 0.0;
+  hit.v = 0.0;
+  hit.prim = RAIO_NO_HIT;
+  uint hit_id = 0u;  // Triangle.id of hit.prim once there is one
+  WatertightRay wr = watertight_setup(dir);
+  bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
+  vec3 inv = safe_inverse(dir);
+  BvhNode root = RAIO_NODE(0u);
+  if (intersect_box(org, inv, root.bmin, root.bmax, hit.t * RAIO_T_MARGIN) < 0.0) return hit;
+  int sp = 0;
+  uint ref = root.child_or_first;
+  uint count = root.count;
+  while (true) {
+    bool next = false;
+    if (count > 0u) {
+      for (uint i = ref; i < ref + count; ++i) {
+        Triangle tri = RAIO_TRIANGLE(i);
+        vec3 tuv;
+        if (lane_intersect_one(tri, wr, org, dir, inv, hit.t * RAIO_T_MARGIN, mt, tuv) &&
+            (tuv.x < hit.t || (tuv.x == hit.t && hit.prim != RAIO_NO_HIT && tri.id < hit_id))) {
+          hit.t = tuv.x;
+          hit.u = tuv.y;
+          hit.v = tuv.z;
+          hit.prim = i;
+          hit_id = tri.id;
+        }
+      }
+    } else {
+      next = lane_descend(sp, ref, count, org, inv, hit.t * RAIO_T_MARGIN);
+    }
+    if (!next && !lane_pop(sp, ref, count, hit.t * RAIO_T_MARGIN)) break;
+  }
+  return hit;
+}
+
+bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
+  WatertightRay wr = watertight_setup(dir);
+  bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
+  vec3 inv = safe_inverse(dir);
+  float bound = tmax * RAIO_T_MARGIN;
+  BvhNode root = RAIO_NODE(0u);
+  if (intersect_box(org, inv, root.bmin, root.bmax, bound) < 0.0) return false;
+  int sp = 0;
+  uint ref = root.child_or_first;
+  uint count = root.count;
+  while (true) {
+    bool next = false;
+    if (count > 0u) {
+      for (uint i = ref; i < ref + count; ++i) {
+        vec3 tuv;
+        if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, tmax, mt, tuv)) return true;
+      }
+    } else {
+      next = lane_descend(sp, ref, count, org, inv, bound);
+    }
+    if (!next && !lane_pop(sp, ref, count, bound)) break;
+  }
+  return false;
+}
+
+HitItem trace_closest_lanes(FrameParams fp, vec3 org, vec3 dir, float tmax) {
+  if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u) return lane_closest(fp, org, dir, tmax);
+  return trace_closest(fp, org, dir, tmax);
+}
+
+bool trace_any_lanes(FrameParams fp, vec3 org, vec3 dir, float tmax) {
+  if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u) return lane_any(fp, org, dir, tmax);
+  return trace_any(fp, org, dir, tmax);
+}
