@@ -48,7 +48,7 @@ std::string DeviceInfo::why_unusable() const {
     return "needs Vulkan 1.2, has " + api_version;
   if (!has_compute_queue) return "no compute queue";
   if (!scalar_block_layout) return "no scalarBlockLayout";
-  if (!subgroup_arithmetic) return "no subgroup arithmetic, vote and ballot in compute";
+  if (!subgroup_arithmetic) return "no subgroup arithmetic in compute";
   return {};
 }
 
@@ -95,10 +95,7 @@ DeviceInfo describe(VkPhysicalDevice phys, std::uint32_t index) {
   d.max_shared_memory = p.limits.maxComputeSharedMemorySize;
   d.subgroup_size = subgroup.subgroupSize;
   d.subgroup_arithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
-                          (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT) &&
-                          // packet traversal (kernels/packet_traverse.glsl) votes and ballots
-                          (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_VOTE_BIT) &&
-                          (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT);
+                          (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
   d.timestamp_period_ns = p.limits.timestampPeriod;
 
   std::uint32_t family = compute_queue_family(phys);
