@@ -197,13 +197,14 @@ struct Entry {
   float tnear;
 };
 
-// Visits children nearest first from the root node; Leaf(groups, n) returns true to stop.
+// Visits children nearest first from node `start` (the root, or a subtree a packet hands over);
+// Leaf(groups, n) returns true to stop. Returns true iff stopped by Leaf.
 template <class V, class Tmax, class Leaf>
-inline void traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf leaf) {
+inline bool traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf leaf, std::uint32_t start = 0) {
   constexpr int W = V::W;
   Entry stack[W * gpu::RAIO_BVH_STACK];
   int sp = 0;
-  std::uint32_t cur = 0;  // the node being opened
+  std::uint32_t cur = start;  // the node being opened
   const TriW<W>* groups = d.groups.data();
   const NodeW<W>* nodes = d.nodes.data();
   while (true) {
@@ -243,18 +244,18 @@ inline void traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf 
         cur = c;
         continue;
       }
-      if (leaf(groups + (c & kFirstMask), (c & ~kLeafBit) >> kGroupShift)) return;
+      if (leaf(groups + (c & kFirstMask), (c & ~kLeafBit) >> kGroupShift)) return true;
     }
     // Pop the next entry still in reach; leaves are tested right here.
     while (true) {
-      if (sp == 0) return;
+      if (sp == 0) return false;
       Entry e = stack[--sp];
       if (e.tnear > tmax_of() * gpu::RAIO_SLAB_PAD) continue;
       if (!(e.child & kLeafBit)) {
         cur = e.child;
         break;
       }
-      if (leaf(groups + (e.child & kFirstMask), (e.child & ~kLeafBit) >> kGroupShift)) return;
+      if (leaf(groups + (e.child & kFirstMask), (e.child & ~kLeafBit) >> kGroupShift)) return true;
     }
   }
 }

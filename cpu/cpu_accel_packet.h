@@ -23,8 +23,11 @@ struct PacketEntry {
 // Rays r[0..P) (lanes not in `live` are ignored), per-lane bound tmax[] (updated by the leaf
 // callback); Leaf(groups, n, lane) tests one ray and returns true when that lane is finished
 // (any-hit); the traversal then drops it.
-template <class V, class Leaf>
-inline void packet_traverse(const AccelW<V::W>& d, const Ray<V>* r, float* tmax, int live, Leaf leaf) {
+// Single(lane, node) traverses the subtree at `node` for one lane alone (cheaper than a packet
+// of one) and returns true when that lane is finished.
+template <class V, class Leaf, class Single>
+inline void packet_traverse(const AccelW<V::W>& d, const Ray<V>* r, float* tmax, int live, Leaf leaf,
+                            Single single) {
   using R = typename V::R;
   constexpr int W = V::W, P = V::W;
   R o[3], inv[3];
@@ -55,6 +58,15 @@ inline void packet_traverse(const AccelW<V::W>& d, const Ray<V>* r, float* tmax,
     return live != 0;
   };
   while (true) {
+    if ((mask & (mask - 1)) == 0) {
+      int l = __builtin_ctz(unsigned(mask));
+      if (single(l, cur)) {
+        live &= ~(1 << l);
+        if (!live) return;
+      }
+      goto pop;
+    }
+    {
     const NodeW<W>& nd = nodes[cur];
     R tm = V::load(tmax);
     PacketEntry<P> hit[W];
@@ -105,6 +117,8 @@ inline void packet_traverse(const AccelW<V::W>& d, const Ray<V>* r, float* tmax,
       }
     }
     if (descend) continue;
+    }
+  pop:
     // Pop the next entry some live lane still reaches; leaves are run right here.
     while (true) {
       if (sp == 0) return;
@@ -152,10 +166,21 @@ inline void closest_packets(const AccelW<V::W>& d, const gpu::SceneView& scene, 
       tmax[l] = h[l].t * gpu::RAIO_T_MARGIN;
     }
     packet_traverse<V>(d, r, tmax, (1 << P) - 1, [&](const TriW<V::W>* g, std::uint32_t ng, int l) {
-        leaf_closest<V>(scene, g, ng, r[l], h[l]);
-        tmax[l] = h[l].t * gpu::RAIO_T_MARGIN;
-        return false;
-      });
+          leaf_closest<V>(scene, g, ng, r[l], h[l]);
+          tmax[l] = h[l].t * gpu::RAIO_T_MARGIN;
+          return false;
+        },
+        [&](int l, std::uint32_t node) {
+          traverse<V>(
+              d, r[l], [&] { return h[l].t * gpu::RAIO_T_MARGIN; },
+              [&](const TriW<V::W>* g, std::uint32_t ng) {
+                leaf_closest<V>(scene, g, ng, r[l], h[l]);
+                return false;
+              },
+              node);
+          tmax[l] = h[l].t * gpu::RAIO_T_MARGIN;
+          return false;
+        });
     for (int l = 0; l < P; ++l) hits[i + l] = h[l];
   }
   closest_batch<V>(d, scene, rays + i, hits + i, n - i);
@@ -183,10 +208,21 @@ inline void any_packets(const AccelW<V::W>& d, const gpu::SceneView& scene, cons
     }
     if (live)
       packet_traverse<V>(d, r, tmax, live, [&](const TriW<V::W>* g, std::uint32_t ng, int l) {
-        if (!leaf_any<V>(scene, g, ng, r[l], shadows[i + l].tmax)) return false;
-        occluded[i + l] = 1;
-        return true;
-      });
+            if (!leaf_any<V>(scene, g, ng, r[l], shadows[i + l].tmax)) return false;
+            occluded[i + l] = 1;
+            return true;
+          },
+          [&](int l, std::uint32_t node) {
+            float tm = tmax[l];
+            bool hit = traverse<V>(
+                d, r[l], [&] { return tm; },
+                [&](const TriW<V::W>* g, std::uint32_t ng) {
+                  return leaf_any<V>(scene, g, ng, r[l], shadows[i + l].tmax);
+                },
+                node);
+            if (hit) occluded[i + l] = 1;
+            return hit;
+          });
   }
   any_batch<V>(d, scene, shadows + i, occluded + i, n - i);
 }
