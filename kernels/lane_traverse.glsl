@@ -84,24 +84,31 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   uint ref = root.child_or_first;
   uint count = root.count;
   while (true) {
-    bool next = false;
-    if (count > 0u) {
-      for (uint i = ref; i < ref + count; ++i) {
-        Triangle tri = RAIO_TRIANGLE(i);
-        vec3 tuv;
-        if (lane_intersect_one(tri, wr, org, dir, inv, hit.t * RAIO_T_MARGIN, mt, tuv) &&
-            (tuv.x < hit.t || (tuv.x == hit.t && hit.prim != RAIO_NO_HIT && tri.id < hit_id))) {
-          hit.t = tuv.x;
-          hit.u = tuv.y;
-          hit.v = tuv.z;
-          hit.prim = i;
-          hit_id = tri.id;
-        }
+    // Down to a leaf (or out of nodes), then that leaf's triangles: separate loops, so a lane
+    // still descending does not make the others run a masked triangle test on every step.
+    bool done = false;
+    while (count == 0u) {
+      if (!lane_descend(sp, ref, count, org, inv, hit.t * RAIO_T_MARGIN) &&
+          !lane_pop(sp, ref, count, hit.t * RAIO_T_MARGIN)) {
+        done = true;
+        break;
       }
-    } else {
-      next = lane_descend(sp, ref, count, org, inv, hit.t * RAIO_T_MARGIN);
     }
-    if (!next && !lane_pop(sp, ref, count, hit.t * RAIO_T_MARGIN)) break;
+    if (done) break;
+    for (uint i = ref; i < ref + count; ++i) {
+      Triangle tri = RAIO_TRIANGLE(i);
+      vec3 tuv;
+      if (lane_intersect_one(tri, wr, org, dir, inv, hit.t * RAIO_T_MARGIN, mt, tuv) &&
+          (tuv.x < hit.t || (tuv.x == hit.t && hit.prim != RAIO_NO_HIT && tri.id < hit_id))) {
+        hit.t = tuv.x;
+        hit.u = tuv.y;
+        hit.v = tuv.z;
+        hit.prim = i;
+        hit_id = tri.id;
+      }
+    }
+    count = 0u;
+    if (!lane_pop(sp, ref, count, hit.t * RAIO_T_MARGIN)) break;
   }
   return hit;
 }
@@ -117,16 +124,20 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   uint ref = root.child_or_first;
   uint count = root.count;
   while (true) {
-    bool next = false;
-    if (count > 0u) {
-      for (uint i = ref; i < ref + count; ++i) {
-        vec3 tuv;
-        if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, tmax, mt, tuv)) return true;
+    bool done = false;
+    while (count == 0u) {
+      if (!lane_descend(sp, ref, count, org, inv, bound) && !lane_pop(sp, ref, count, bound)) {
+        done = true;
+        break;
       }
-    } else {
-      next = lane_descend(sp, ref, count, org, inv, bound);
     }
-    if (!next && !lane_pop(sp, ref, count, bound)) break;
+    if (done) break;
+    for (uint i = ref; i < ref + count; ++i) {
+      vec3 tuv;
+      if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, tmax, mt, tuv)) return true;
+    }
+    count = 0u;
+    if (!lane_pop(sp, ref, count, bound)) break;
   }
   return false;
 }
