@@ -27,10 +27,10 @@ bool lane_intersect_one(Triangle tri, WatertightRay wr, vec3 org, vec3 dir, vec3
 }
 
 // The stack, one entry per level at most (the builder bounds depth by 60). An entry is a node
-// reference as its parent stores it (child_or_first, count) and the entry distance of its box.
+// reference as its parent stores it, child_or_first << 8 | count (the host checks that every
+// count is below 256 and every index below 2^24), and the entry distance of its box.
 // Globals, not locals passed inout: glslang copies inout arrays in and out at every call.
 uint lane_stack_ref[RAIO_BVH_STACK];
-uint lane_stack_count[RAIO_BVH_STACK];
 float lane_stack_tnear[RAIO_BVH_STACK];
 
 // One step at an interior node whose children are (ref, ref + 1): go to the child the ray
@@ -42,8 +42,7 @@ bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3
   float tr = intersect_box(org, inv, r.bmin, r.bmax, bound);
   bool near_l = tl >= 0.0 && (tr < 0.0 || tl <= tr);
   if (tl >= 0.0 && tr >= 0.0) {
-    lane_stack_ref[sp] = near_l ? r.child_or_first : l.child_or_first;
-    lane_stack_count[sp] = near_l ? r.count : l.count;
+    lane_stack_ref[sp] = near_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
     lane_stack_tnear[sp] = near_l ? tr : tl;
     ++sp;
   }
@@ -60,8 +59,9 @@ bool lane_pop(inout int sp, inout uint ref, inout uint count, float bound) {
   while (sp > 0) {
     --sp;
     if (lane_stack_tnear[sp] <= limit) {
-      ref = lane_stack_ref[sp];
-      count = lane_stack_count[sp];
+      uint packed = lane_stack_ref[sp];
+      ref = packed >> 8u;
+      count = packed & 255u;
       return true;
     }
   }

@@ -120,6 +120,11 @@ class VulkanBackend final : public Backend {
     vkDeviceWaitIdle(ctx_.device());
     { SceneBuffers old = std::move(scene_); }  // views go before their buffers
     scene_ = SceneBuffers{};
+    // kernels/lane_traverse.glsl packs a node reference as child_or_first << 8 | count.
+    for (const gpu::BvhNode& nd : s.nodes)
+      if (nd.count > 255 || nd.child_or_first >= (1u << 24))
+        throw Error("vulkan", "BVH node with " + std::to_string(nd.count) + " triangles at index " +
+                                  std::to_string(nd.child_or_first) + " exceeds the traversal's 8/24-bit packing");
     scene_.triangles = make_scene_buffer("triangles", s.triangles.data(), s.triangles.size() * sizeof(gpu::Triangle), kTexels);
     scene_.nodes = make_scene_buffer("bvh nodes", s.nodes.data(), s.nodes.size() * sizeof(gpu::BvhNode), kTexels);
     scene_.normals =
@@ -250,10 +255,6 @@ class VulkanBackend final : public Backend {
       for (auto& r : tile_.rays) r = Buffer(ctx_, n * sizeof(gpu::RayItem), kWavefront, Placement::device);
       tile_.hits = Buffer(ctx_, n * sizeof(gpu::HitItem), kWavefront, Placement::device);
       tile_.shadows = Buffer(ctx_, n * l * sizeof(gpu::ShadowItem), kWavefront, Placement::device);
-      // Touch every page now, as the CPU backend's vector resize does: otherwise the first
-      // pass of the first tile pays the page faults of ~200 MB and its timing says raygen.
-      for (const Buffer* b : {&tile_.film, &tile_.aov, &tile_.rays[0], &tile_.rays[1], &tile_.hits, &tile_.shadows})
-        if (b->mapped()) std::memset(b->mapped(), 0, b->size());
       tile_.film_texels = TexelView(ctx_, tile_.film);
       for (int p = 0; p < 2; ++p) tile_.ray_texels[p] = TexelView(ctx_, tile_.rays[p]);
       tile_.hit_texels = TexelView(ctx_, tile_.hits);
