@@ -69,7 +69,7 @@ inline void packet_traverse(const AccelW<V::W>& d, const Ray<V>* r, float* tmax,
     {
     const NodeW<W>& nd = nodes[cur];
     R tm = V::load(tmax);
-    PacketEntry<P> hit[W];
+    PacketEntry<P> hit[W + 1];  // one spare: the last child is written even when missed
     int nh = 0;
     for (std::uint32_t k = 0; k < nd.n; ++k) {
       R tn[3], tf[3];
@@ -82,11 +82,11 @@ inline void packet_traverse(const AccelW<V::W>& d, const Ray<V>* r, float* tmax,
       R tnear = V::max(V::max(V::zero(), tn[2]), V::max(tn[1], tn[0]));
       R tfar = V::mul(V::min(V::min(tm, tf[2]), V::min(tf[1], tf[0])), pad);
       int m = V::movemask(V::cmple(tnear, tfar)) & mask & live;
-      if (!m) continue;
+      // Written whether hit or not, kept by advancing nh: no branch to mispredict per child.
       V::store(hit[nh].tn, tnear);
       hit[nh].child = nd.child[k];
       hit[nh].mask = m;
-      ++nh;
+      nh += m != 0;
     }
     bool descend = false;
     if (nh > 0) {
