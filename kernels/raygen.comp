@@ -4,9 +4,25 @@
 #include "bindings.glsl"
 #include "shared/stages.h"
 
+// Queue slot -> tile pixel. lavapipe runs 8 consecutive slots as one SIMD group and a
+// traversal step costs what its slowest lane needs, so the 8 rays of a group should be
+// neighbours: slots go to 4x2 pixel blocks when the tile is whole pairs of rows of a width
+// divisible by 4, else in pixel order. Only the order changes: every pixel still gets its
+// one ray, with the values raygen_item gives it, and its film and AOV entries are addressed
+// by the ray's pixel.
+uint block_order(FrameParams f, uint i) {
+  uint pair = 2u * f.width;
+  if (f.width % 4u != 0u || f.tile_offset % pair != 0u || f.tile_pixels % pair != 0u) return i;
+  uint row_pair = i / pair;
+  uint in_pair = i - row_pair * pair;
+  uint block = in_pair >> 3u;
+  uint k = in_pair & 7u;
+  return (2u * row_pair + (k >> 2u)) * f.width + 4u * block + (k & 3u);
+}
+
 void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;
-  store_ray_in(i, raygen_item(f, camera, i));
+  store_ray_in(i, raygen_item(f, camera, block_order(f, i)));
 }
