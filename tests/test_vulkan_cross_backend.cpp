@@ -41,6 +41,17 @@ TEST(VulkanCrossBackend, PaperF9MollerTrumboreEpsilon) {
   compare(c);
 }
 
+// raygen hands queue slots out in 4x2 pixel blocks when a tile is whole pairs of rows of a
+// width divisible by 4, else in pixel order (kernels/raygen.comp). Both orders, and block tiles
+// that start past the first row, must give the CPU's image.
+TEST(VulkanCrossBackend, PaperF9RowPairTiles) {
+  Case c{"paper:f9", base(128, 96)};
+  c.settings.max_tile_pixels = 2 * 128 * 10;  // five tiles of ten row pairs, the last partial
+  compare(c);
+}
+
+TEST(VulkanCrossBackend, PaperF9WidthNotDivisibleByFour) { compare({"paper:f9", base(130, 66)}); }
+
 TEST(VulkanCrossBackend, GeneratedSphereBvh) { compare({"gen:sphere:20000", base(160, 160)}); }
 
 TEST(VulkanCrossBackend, GeneratedSphereList) {
