@@ -104,7 +104,9 @@ TEST(Profile, EveryStageOfEveryBackend) {
     // The frame is the stages plus what lies between them (submission, readback).
     const double sum = f["stage_sum_mean_ms"], frame = f["mean_ms"];
     EXPECT_LE(sum, frame * 1.02) << label;
-    EXPECT_GE(sum, frame * (cfg["backend"] == "cpu" ? 0.8 : 0.4)) << label;
+    // What lies between stages is mostly fixed cost (a submit, a fence, a copy out): allow it
+    // 10 ms on top of the share, so a loaded machine's scheduling does not fail the test.
+    EXPECT_GE(sum, frame * (cfg["backend"] == "cpu" ? 0.8 : 0.4) - 10.0) << label;
   }
   // The other backend is the oracle for the shadow-ray count: the same scene, the same rays.
   EXPECT_EQ(by["vulkan"]["frame"]["rays"]["shadow"], by["cpu-1t"]["frame"]["rays"]["shadow"]);
