@@ -165,6 +165,33 @@ uvec4 word_of(vec3 v, uint w) { return uvec4(floatBitsToUint(v), w); }
   } while (false)
 
 void store_ray_in(uint i, RayItem r) { RAIO_STORE_RAY(rays_in_words, i, r); }
+
+// A camera ray without its third word (throughput, depth): on lavapipe a 16-byte store is a
+// loop over the lanes, a third of raygen. Readers of bounce 0 take ray_in_camera's values,
+// which are shared/stages.h raygen_item's: throughput vec3(1.0), depth 0.
+void store_camera_ray(uint i, RayItem r) {
+  rays_in_words[3u * i] = word_of(r.origin, r.tmax);
+  rays_in_words[3u * i + 1u] = word_of(r.dir, r.pixel);
+}
+
+// ray_in for a queue that may be bounce 0's (camera rays, see store_camera_ray).
+RayItem ray_in_bounce(uint i, uint bounce) {
+  uvec4 a = RAIO_FETCH(ray_texels, 3u * i);
+  uvec4 b = RAIO_FETCH(ray_texels, 3u * i + 1u);
+  RayItem r;
+  r.origin = RAIO_WORD_XYZ(a);
+  r.tmax = uintBitsToFloat(a.w);
+  r.dir = RAIO_WORD_XYZ(b);
+  r.pixel = b.w;
+  r.throughput = vec3(1.0);
+  r.depth = 0u;
+  if (bounce != 0u) {
+    uvec4 c = RAIO_FETCH(ray_texels, 3u * i + 2u);
+    r.throughput = RAIO_WORD_XYZ(c);
+    r.depth = c.w;
+  }
+  return r;
+}
 void store_ray_out(uint i, RayItem r) { RAIO_STORE_RAY(rays_out_words, i, r); }
 
 void store_hit(uint i, HitItem h) { hit_words[i] = uvec4(floatBitsToUint(vec3(h.t, h.u, h.v)), h.prim); }

@@ -13,7 +13,11 @@
 uint block_order(FrameParams f, uint i) {
   uint pair = 2u * f.width;
   if (f.width % 4u != 0u || f.tile_offset % pair != 0u || f.tile_pixels % pair != 0u) return i;
-  uint row_pair = i / pair;
+  // i / pair through a float division: lavapipe scalarizes an integer division into eight,
+  // the float one is one vector instruction. Both operands are below 2^24 (the host caps the
+  // tile), so the quotient is off by at most one before the exact integer fix-up.
+  uint row_pair = uint(float(i) / float(pair));
+  row_pair = row_pair * pair > i ? row_pair - 1u : (row_pair + 1u) * pair <= i ? row_pair + 1u : row_pair;
   uint in_pair = i - row_pair * pair;
   uint block = in_pair >> 3u;
   uint k = in_pair & 7u;
@@ -24,5 +28,7 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;
-  store_ray_in(i, raygen_item(f, camera, block_order(f, i)));
+  // Two of RayItem's three words: a camera ray's throughput and depth are raygen_item's
+  // constants, which shade substitutes at bounce 0 (store_camera_ray in bindings.glsl).
+  store_camera_ray(i, raygen_item(f, camera, block_order(f, i)));
 }

@@ -10,7 +10,7 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
-  RayItem r = ray_in(i);
+  RayItem r = ray_in_bounce(i, pass.bounce);
   HitItem h = hit_in(i);
   uint local = r.pixel - f.tile_offset;
   bool want_aov = (f.flags & RAIO_FLAG_WRITE_AOV) != 0u && pass.writes_aov != 0u && f.sample_index == 0u &&
