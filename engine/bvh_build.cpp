@@ -26,6 +26,7 @@
 #include <numeric>
 #include <utility>
 
+#include <emmintrin.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
@@ -40,13 +41,14 @@ constexpr std::uint32_t kParallelGrain = 4096;   // below this a node's subtree 
 constexpr std::uint32_t kParallelBin = 1u << 16;  // at and above this a node bins in parallel
 constexpr std::uint32_t kSparseBin = 32;          // at and below this only touched bins exist
 
-// GCC/Clang vector extensions: portable, and min/max below compile to minps/maxps.
+// GCC/Clang vector extensions (the same types as SSE's __m128 and __m128i lanes).
 typedef float f4 __attribute__((vector_size(16)));
 typedef std::int32_t i4 __attribute__((vector_size(16)));
 
-// a < b ? a : b per lane, which is what glm::min(b, a) returns (also for signed zeros).
-inline f4 vmin(f4 a, f4 b) { return a < b ? a : b; }
-inline f4 vmax(f4 a, f4 b) { return a > b ? a : b; }
+// a < b ? a : b per lane (minps), which is what glm::min(b, a) returns, signed zeros included;
+// written with SSE (x86-64's baseline) because GCC does not always find minps in the ternary.
+inline f4 vmin(f4 a, f4 b) { return _mm_min_ps(a, b); }
+inline f4 vmax(f4 a, f4 b) { return _mm_max_ps(a, b); }
 
 constexpr f4 kInf = {INFINITY, INFINITY, INFINITY, INFINITY};
 
@@ -84,23 +86,28 @@ inline i4 bin_of(f4 c, f4 lo, f4 scale) {
   return __builtin_convertvector(vmin(f, last), i4);
 }
 
-inline std::uint32_t pack(i4 k) { return std::uint32_t(k[0] | k[1] << 8 | k[2] << 16); }
+// The three indices (0..31) as bytes 0..2; byte 3 (lane w: 0 * inf clamped) is 0.
+inline std::uint32_t pack(i4 k) {
+  __m128i w = _mm_packs_epi32(__m128i(k), __m128i(k));
+  return std::uint32_t(_mm_cvtsi128_si32(_mm_packus_epi16(w, w)));
+}
 
+// Bin k of axis a at [a * kBins + k].
 struct Bins {
-  Box box[3][kBins];
-  std::uint32_t count[3][kBins] = {};
+  Box box[3 * kBins];
+  std::uint32_t count[3 * kBins] = {};
   void add(const Box& p, i4 k) {
+    i4 at = k + i4{0, kBins, 2 * kBins, 0};  // one vector add for the three indices
     for (int a = 0; a < 3; ++a) {
-      box[a][k[a]].grow(p);
-      ++count[a][k[a]];
+      box[at[a]].grow(p);
+      ++count[at[a]];
     }
   }
   void merge(const Bins& o) {
-    for (int a = 0; a < 3; ++a)
-      for (int k = 0; k < kBins; ++k) {
-        box[a][k].grow(o.box[a][k]);
-        count[a][k] += o.count[a][k];
-      }
+    for (int i = 0; i < 3 * kBins; ++i) {
+      box[i].grow(o.box[i]);
+      count[i] += o.count[i];
+    }
   }
 };
 
@@ -177,7 +184,22 @@ class Builder {
   }
 
   // Also keeps each triangle's three bin indices, which the partition then reads back.
+  // Long ranges alternate between two sets of bins: neighbouring triangles tend to fall in the
+  // same bins, and one set would make every update wait for the previous one.
   void bin_serial(std::uint32_t b, std::uint32_t e, f4 lo, f4 scale, Bins& bins) {
+    if (e - b >= 1024) {
+      Bins odd;
+      for (; b + 1 < e; b += 2) {
+        const Box& p = prims_[b];
+        const Box& q = prims_[b + 1];
+        i4 kp = bin_of(p.centroid(), lo, scale), kq = bin_of(q.centroid(), lo, scale);
+        bins.add(p, kp);
+        odd.add(q, kq);
+        kbin_[b] = pack(kp);
+        kbin_[b + 1] = pack(kq);
+      }
+      bins.merge(odd);
+    }
     for (std::uint32_t i = b; i != e; ++i) {
       const Box& p = prims_[i];
       i4 k = bin_of(p.centroid(), lo, scale);
@@ -206,11 +228,11 @@ class Builder {
     for (int a = 0; a < 3; ++a) {
       Axis& A = ax[a];
       for (int k = 0; k < kBins; ++k)
-        if (bins.count[a][k] > 0) {
+        if (std::uint32_t c = bins.count[a * kBins + k]) {
           A.bin[A.m] = std::uint8_t(k);
-          A.count[A.m] = bins.count[a][k];
-          A.lo[A.m] = bins.box[a][k].lo;
-          A.hi[A.m++] = bins.box[a][k].hi;
+          A.count[A.m] = c;
+          A.lo[A.m] = bins.box[a * kBins + k].lo;
+          A.hi[A.m++] = bins.box[a * kBins + k].hi;
         }
     }
   }
