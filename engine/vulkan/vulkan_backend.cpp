@@ -27,7 +27,7 @@ constexpr std::size_t kTexelBytes = 16;
 constexpr std::size_t kPixelBytes = sizeof(glm::vec4) + sizeof(gpu::AovItem) + 2 * sizeof(gpu::RayItem) + sizeof(gpu::HitItem);
 // Samples per submit: bounds the timestamp pool and keeps 32-bit device totals from wrapping.
 constexpr std::uint32_t kMaxSamplesPerSubmit = 64;
-constexpr std::size_t kPreferredTilePixels = std::size_t(1) << 18;
+constexpr std::size_t kPreferredTilePixels = std::size_t(1) << 17;
 
 struct SceneBuffers {
   Buffer triangles, nodes, normals, materials, lights;
@@ -116,9 +116,9 @@ class VulkanBackend final : public Backend {
     if (ctx_.info().device_local_bytes > 0) n = std::min<std::size_t>(n, ctx_.info().device_local_bytes / 2 / per_pixel);
     // raygen's block order divides slot indices in float: exact below 2^24.
     n = std::min<std::size_t>(n, std::size_t(1) << 24);
-    // Faster than the limits allow: a 256 Ki-pixel tile's wavefront (~50 MB) is touched for
-    // the first time in one quarter of the page faults of a 1 Mi one and then reused by the
-    // frame's other tiles, and stays closer in cache (docs/vulkan.md, "What each change bought").
+    // Smaller than the limits allow: a 128 Ki-pixel tile's wavefront (~25 MB) is faulted in
+    // once and reused by the frame's other tiles (an eighth of the first-touch page faults of
+    // a 1 Mi-pixel tile) and stays closer in cache; 64 Ki-512 Ki measured in docs/vulkan.md.
     n = std::min<std::size_t>(n, kPreferredTilePixels);
     return n;
   }
