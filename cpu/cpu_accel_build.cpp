@@ -44,7 +44,7 @@ struct Collapser {
     std::uint32_t f = first[b], c = count[b];
     std::uint32_t g0 = std::uint32_t(out.groups.size());
     for (std::uint32_t i = 0; i < c; i += W) {
-      TriW<W> g{};
+      TriW<W>& g = out.groups.emplace_back();  // filled in place: no 320-byte copy
       for (std::uint32_t k = 0; k < W; ++k) {
         const gpu::Triangle& t = tris[f + std::min(i + k, c - 1)];
         g.prim[k] = i + k < c ? f + i + k : kNoPrim;
@@ -54,7 +54,6 @@ struct Collapser {
           g.v[6 + a][k] = t.v2[a];
         }
       }
-      out.groups.push_back(g);
     }
     std::uint32_t ng = std::uint32_t(out.groups.size()) - g0;
     if (g0 > kFirstMask || ng >= (1u << (31 - kGroupShift)))

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "cpu/cpu_intersect.h"
@@ -326,6 +327,33 @@ TEST(BvhBuilder, StatsAndIdsOnGeneratedSphere) {
   // Below the crossover auto keeps the list.
   Scene small = test::scene_of(test::random_soup(accel_crossover_triangles() - 1, 1, glm::vec3(0), 1, false));
   EXPECT_FALSE(prepare_scene(small, Accel::auto_select).uses_bvh);
+}
+
+// The builder's fast paths (parallel binning of nodes of 2^16+ triangles, sparse bins for small
+// nodes, bounds carried from the bins and the partition) must not change a split: one thread and
+// two give the same nodes, and the tree costs what the plain serial 32-bin sweep that preceded
+// them built (SAH 4.904425994, 20865 nodes on gen:sphere:20000, recorded from that builder).
+TEST(BvhBuilder, SameTreeForAnyThreadCountAndPlainSweepCost) {
+  Scene big = generate_scene("gen:sphere:100000");
+  auto build_with = [&](int threads) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    return build_bvh(big.triangles);
+  };
+  BvhBuildResult one = build_with(1), two = build_with(2);
+  validate(two, big.triangles);
+  ASSERT_EQ(one.nodes.size(), two.nodes.size());
+  for (std::size_t i = 0; i < one.nodes.size(); ++i) {
+    const gpu::BvhNode &a = one.nodes[i], &b = two.nodes[i];
+    // == on floats: a reduction in another order may only flip the sign of a zero.
+    ASSERT_TRUE(a.bmin == b.bmin && a.bmax == b.bmax && a.child_or_first == b.child_or_first &&
+                a.count == b.count)
+        << "node " << i;
+  }
+  Scene small = generate_scene("gen:sphere:20000");
+  BvhBuildResult r = build_bvh(small.triangles);
+  validate(r, small.triangles);
+  EXPECT_NEAR(r.stats.sah_cost, 4.904425994, 1e-8);
+  EXPECT_EQ(r.stats.nodes, 20865u);
 }
 
 TEST(GeneratedScenes, RejectBadSpecs) {
