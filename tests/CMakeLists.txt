@@ -21,5 +21,11 @@ foreach(src ${RAIO_TEST_SOURCES})
   if(TARGET raio-view)
     add_dependencies(${name} raio-view)  # test_view runs the preview binary
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  set(props LABELS ${name})
+  if(name STREQUAL "test_view")
+    # Each case starts its own `xvfb-run -a`, which races for a display number when two start
+    # at once under ctest -j: run them one at a time.
+    list(APPEND props RESOURCE_LOCK xvfb)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endforeach()
