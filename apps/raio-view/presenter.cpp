@@ -53,21 +53,7 @@ Presenter::Presenter(GLFWwindow* window, const std::string& device_spec, bool va
   if (!can_present)
     throw Error("window", ctx_.info().name + ": its compute queue cannot present to this window");
 
-  VkCommandPoolCreateInfo pci{};
-  pci.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-  pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-  pci.queueFamilyIndex = ctx_.queue_family();
-  RAIO_VK_CHECK(vkCreateCommandPool(ctx_.device(), &pci, nullptr, &pool_));
-  VkCommandBufferAllocateInfo ai{};
-  ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-  ai.commandPool = pool_;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  RAIO_VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd_));
-  VkFenceCreateInfo fci{};
-  fci.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-  fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-  RAIO_VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
+  slot_.emplace(ctx_, true);  // signalled: the first present waits on it before recording
   VkSemaphoreCreateInfo sci{};
   sci.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
   RAIO_VK_CHECK(vkCreateSemaphore(ctx_.device(), &sci, nullptr, &acquired_));
@@ -82,8 +68,7 @@ Presenter::~Presenter() {
   vkDeviceWaitIdle(ctx_.device());
   destroy_swapchain();
   if (acquired_) vkDestroySemaphore(ctx_.device(), acquired_, nullptr);
-  if (fence_) vkDestroyFence(ctx_.device(), fence_, nullptr);
-  if (pool_) vkDestroyCommandPool(ctx_.device(), pool_, nullptr);
+  slot_.reset();
   staging_ = {};
   readback_ = {};
   if (surface_) vkDestroySurfaceKHR(ctx_.instance(), surface_, nullptr);
@@ -199,21 +184,21 @@ void Presenter::record(std::uint32_t index, bool readback) {
   VkCommandBufferBeginInfo bi{};
   bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  RAIO_VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+  RAIO_VK_CHECK(vkBeginCommandBuffer(slot_->cmd(), &bi));
   // The acquire semaphore is waited on at the transfer stage, so the transition starts there.
-  image_barrier(cmd_, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+  image_barrier(slot_->cmd(), image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
                 VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
   const std::uint32_t w = std::min(width_, extent_.width), h = std::min(height_, extent_.height);
   if (w != extent_.width || h != extent_.height) {
     // A window manager gave a bigger window than asked for: black around the image.
     const VkClearColorValue black{{0.0f, 0.0f, 0.0f, 1.0f}};
     const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd_, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &black, 1, &range);
+    vkCmdClearColorImage(slot_->cmd(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &black, 1, &range);
     VkMemoryBarrier mb{};
     mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
     mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &mb, 0, nullptr, 0,
+    vkCmdPipelineBarrier(slot_->cmd(), VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &mb, 0, nullptr, 0,
                          nullptr);
   }
   VkBufferImageCopy region{};
@@ -221,13 +206,13 @@ void Presenter::record(std::uint32_t index, bool readback) {
   region.bufferImageHeight = height_;
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   region.imageExtent = {w, h, 1};
-  vkCmdCopyBufferToImage(cmd_, staging_.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  vkCmdCopyBufferToImage(slot_->cmd(), staging_.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
   VkImageLayout layout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
   VkAccessFlags access = VK_ACCESS_TRANSFER_WRITE_BIT;
   if (readback) {
-    image_barrier(cmd_, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, access, VK_ACCESS_TRANSFER_READ_BIT,
+    image_barrier(slot_->cmd(), image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, access, VK_ACCESS_TRANSFER_READ_BIT,
                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
-    vkCmdCopyImageToBuffer(cmd_, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
+    vkCmdCopyImageToBuffer(slot_->cmd(), image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
     VkBufferMemoryBarrier host{};
     host.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
     host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
@@ -236,20 +221,20 @@ void Presenter::record(std::uint32_t index, bool readback) {
     host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     host.buffer = readback_.get();
     host.size = VK_WHOLE_SIZE;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &host, 0,
+    vkCmdPipelineBarrier(slot_->cmd(), VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &host, 0,
                          nullptr);
     layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
     access = VK_ACCESS_TRANSFER_READ_BIT;
   }
   // Presentation is ordered by the semaphore; the barrier only changes the layout.
-  image_barrier(cmd_, image, layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, access, 0, VK_PIPELINE_STAGE_TRANSFER_BIT,
+  image_barrier(slot_->cmd(), image, layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, access, 0, VK_PIPELINE_STAGE_TRANSFER_BIT,
                 VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
-  RAIO_VK_CHECK(vkEndCommandBuffer(cmd_));
+  RAIO_VK_CHECK(vkEndCommandBuffer(slot_->cmd()));
 }
 
 void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
   // One frame in flight: the previous copy must be done before the staging buffer is rewritten.
-  RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+  RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, slot_->fence_ptr(), VK_TRUE, UINT64_MAX));
   std::uint32_t index = 0;
   for (int attempt = 0;; ++attempt) {
     const VkResult r = vkAcquireNextImageKHR(ctx_.device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
@@ -260,7 +245,7 @@ void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
     create_swapchain();
   }
   encode(mean);
-  RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
+  RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, slot_->fence_ptr()));
   record(index, readback);
   const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
   VkSubmitInfo si{};
@@ -269,10 +254,10 @@ void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
   si.pWaitSemaphores = &acquired_;
   si.pWaitDstStageMask = &wait_stage;
   si.commandBufferCount = 1;
-  si.pCommandBuffers = &cmd_;
+  si.pCommandBuffers = slot_->cmd_ptr();
   si.signalSemaphoreCount = 1;
   si.pSignalSemaphores = &rendered_[index];
-  RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_));
+  RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, slot_->fence()));
   VkPresentInfoKHR pi{};
   pi.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
   pi.waitSemaphoreCount = 1;
@@ -289,7 +274,7 @@ void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
     RAIO_VK_CHECK(r);
   }
   if (readback) {
-    RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+    RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, slot_->fence_ptr(), VK_TRUE, UINT64_MAX));
     const auto* a = static_cast<const std::uint8_t*>(staging_.mapped());
     const auto* b = static_cast<const std::uint8_t*>(readback_.mapped());
     const std::uint32_t w = std::min(width_, extent_.width), h = std::min(height_, extent_.height);

@@ -6,6 +6,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include <vulkan/vulkan.h>
 
 #include "engine/vulkan/buffer.h"
+#include "engine/vulkan/command_slot.h"
 #include "engine/vulkan/context.h"
 
 struct GLFWwindow;
@@ -52,9 +54,7 @@ class Presenter {
   std::vector<VkImage> images_;
   std::vector<VkSemaphore> rendered_;  // one per swapchain image, waited on by present
   VkSemaphore acquired_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-  VkCommandPool pool_ = VK_NULL_HANDLE;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  std::optional<vk::CommandSlot> slot_;  // made once the surface is known to be presentable
   vk::Buffer staging_;
   vk::Buffer readback_;
   std::size_t mismatches_ = 0;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "buffer.h"
+#include "command_slot.h"
 #include "context.h"
 #include "engine/error.h"
 #include "graph_recorder.h"
@@ -45,22 +46,8 @@ struct TileBuffers {
 
 class VulkanBackend final : public Backend {
  public:
-  explicit VulkanBackend(const VulkanOptions& o) : ctx_(o.device, o.validation), pipelines_(ctx_), stamps_(ctx_) {
-    VkCommandPoolCreateInfo pci{};
-    pci.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pci.queueFamilyIndex = ctx_.queue_family();
-    RAIO_VK_CHECK(vkCreateCommandPool(ctx_.device(), &pci, nullptr, &pool_));
-    VkCommandBufferAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    ai.commandPool = pool_;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = 1;
-    RAIO_VK_CHECK(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd_));
-    VkFenceCreateInfo fci{};
-    fci.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-    RAIO_VK_CHECK(vkCreateFence(ctx_.device(), &fci, nullptr, &fence_));
-
+  explicit VulkanBackend(const VulkanOptions& o)
+      : ctx_(o.device, o.validation), pipelines_(ctx_), stamps_(ctx_), slot_(ctx_, false) {
     VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
                                      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
                                      {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 0}};
@@ -92,8 +79,6 @@ class VulkanBackend final : public Backend {
   ~VulkanBackend() override {
     vkDeviceWaitIdle(ctx_.device());
     vkDestroyDescriptorPool(ctx_.device(), dpool_, nullptr);
-    vkDestroyFence(ctx_.device(), fence_, nullptr);
-    vkDestroyCommandPool(ctx_.device(), pool_, nullptr);
   }
 
   std::string name() const override { return "vulkan"; }
@@ -169,7 +154,7 @@ class VulkanBackend final : public Backend {
     std::memcpy(tile_.film.mapped(), target.film, n * sizeof(glm::vec4));
 
     RecordTarget rt;
-    rt.cmd = cmd_;
+    rt.cmd = slot_.cmd();
     rt.pipelines = &pipelines_;
     rt.stamps = &stamps_;
     rt.sets[0] = sets_[0];
@@ -206,20 +191,20 @@ class VulkanBackend final : public Backend {
   void submit_chunk(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples, const RecordTarget& rt,
                     std::vector<PassTime>& sums) {
     stamps_.reserve(stamps_needed(rg, samples));
-    RAIO_VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+    RAIO_VK_CHECK(vkResetCommandBuffer(slot_.cmd(), 0));
     VkCommandBufferBeginInfo bi{};
     bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    RAIO_VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+    RAIO_VK_CHECK(vkBeginCommandBuffer(slot_.cmd(), &bi));
     const RecordedTile rec = record_graph(rt, rg, fp, samples);
-    RAIO_VK_CHECK(vkEndCommandBuffer(cmd_));
+    RAIO_VK_CHECK(vkEndCommandBuffer(slot_.cmd()));
     VkSubmitInfo si{};
     si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
     si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd_;
-    RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_));
-    RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, std::numeric_limits<std::uint64_t>::max()));
-    RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
+    si.pCommandBuffers = slot_.cmd_ptr();
+    RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, slot_.fence()));
+    RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, slot_.fence_ptr(), VK_TRUE, std::numeric_limits<std::uint64_t>::max()));
+    RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, slot_.fence_ptr()));
 
     // The one readback of the chunk: timestamps and the device's item totals.
     const std::vector<std::uint64_t> ticks = stamps_.read(rec.stamp_count);
@@ -247,7 +232,7 @@ class VulkanBackend final : public Backend {
       throw Error("vulkan", std::string("scene ") + what + " take " + std::to_string(bytes) +
                                 " bytes, more than this device allows for one binding (" + std::to_string(limit) + ")");
     Buffer b(ctx_, bytes, usage, Placement::device);
-    upload(ctx_, pool_, b, data, bytes);
+    upload(ctx_, slot_.pool(), b, data, bytes);
     return b;
   }
 
@@ -351,9 +336,7 @@ class VulkanBackend final : public Backend {
   Context ctx_;
   Pipelines pipelines_;
   TimestampPool stamps_;
-  VkCommandPool pool_ = VK_NULL_HANDLE;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
+  CommandSlot slot_;
   VkDescriptorPool dpool_ = VK_NULL_HANDLE;
   VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   Buffer dummy_, camera_, counters_, dispatch_;
