@@ -5,10 +5,7 @@
 // under its own xvfb-run; every command has a timeout so a stuck window cannot hang the suite.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,22 +22,8 @@ namespace {
 
 const std::string kView = RAIO_BINARY_DIR "/apps/raio-view/raio-view";
 
-struct Cmd {
-  int rc = -1;
-  std::string out;
-};
-
-Cmd sh(const std::string& cmd) {
-  Cmd r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+using Cmd = raio::test::CommandResult;
+Cmd sh(const std::string& cmd) { return raio::test::run_command(cmd); }
 
 // 24-bit depth: lavapipe offers no surface format on a 16-bit Xvfb screen.
 Cmd view_in_xvfb(const std::string& args) {
@@ -88,7 +71,7 @@ void screenshot_matches_render(const std::string& backend) {
   const std::string size = "--width 96 --height 72";
   Cmd v = view_in_xvfb("paper:f9 --backend " + backend + " " + size + " --frames 4 --screenshot " + shot.string() +
                        " --validation");
-  ASSERT_EQ(v.rc, 0) << v.out;
+  ASSERT_EQ(v.exit_code, 0) << v.out;
   EXPECT_NE(v.out.find("4 spp"), std::string::npos) << v.out;
   // The viewer compared the swapchain image it presented with the bytes it uploaded.
   EXPECT_NE(v.out.find("swapchain: identical"), std::string::npos) << v.out;
@@ -111,7 +94,7 @@ TEST(View, ScriptedKeysSwitchBackendSceneAndDepth) {
   const fs::path shot = dir / "view.png", want = dir / "render.png";
   Cmd v = view_in_xvfb("paper:f9 --backend cpu --width 80 --height 64 --frames 3 --keys 0:TAB,0:F8,0:MINUS --screenshot " +
                        shot.string() + " --validation");
-  ASSERT_EQ(v.rc, 0) << v.out;
+  ASSERT_EQ(v.exit_code, 0) << v.out;
   EXPECT_NE(v.out.find("paper:f8 on vulkan"), std::string::npos) << v.out;
   // Neither paper scene has a mirror, so the depth shows only in the summary, not the image.
   EXPECT_NE(v.out.find("depth 3,"), std::string::npos) << v.out;
@@ -128,7 +111,7 @@ TEST(View, F7ShowsRayDirections) {
   const fs::path shot = dir / "view.png", want = dir / "render.png";
   Cmd v = view_in_xvfb("paper:f9 --backend cpu --width 64 --height 48 --frames 1 --keys 0:F7 --screenshot " +
                        shot.string());
-  ASSERT_EQ(v.rc, 0) << v.out;
+  ASSERT_EQ(v.exit_code, 0) << v.out;
   raio::RenderSettings s;
   s.width = 64;
   s.height = 48;
@@ -143,8 +126,8 @@ TEST(View, NoDisplayIsOneLineError) {
   const fs::path shot = dir / "x.png";
   Cmd r = sh("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + kView + " paper:f9 --frames 1 --screenshot " +
              shot.string());
-  EXPECT_NE(r.rc, 0);
-  EXPECT_LT(r.rc, 124) << "crashed or hung";
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(r.exit_code, 124) << "crashed or hung";
   EXPECT_EQ(lines(r.out), 1) << r.out;
   EXPECT_EQ(r.out.rfind("raio-view: error: no display", 0), 0u) << r.out;
   EXPECT_FALSE(fs::exists(shot));
@@ -170,14 +153,14 @@ TEST(View, BadConfigNamesTheLine) {
     std::ofstream(cfg) << c.text;
     // No display needed: the file is read before the window is opened.
     Cmd r = sh("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + kView + " --config " + cfg.string());
-    EXPECT_NE(r.rc, 0) << c.text;
-    EXPECT_LT(r.rc, 124) << "crashed or hung";
+    EXPECT_NE(r.exit_code, 0) << c.text;
+    EXPECT_LT(r.exit_code, 124) << "crashed or hung";
     EXPECT_EQ(lines(r.out), 1) << r.out;
     const std::string where = cfg.string() + ":" + std::to_string(c.line) + ": ";
     EXPECT_NE(r.out.find("raio-view: error: " + where + c.what), std::string::npos) << r.out;
   }
   Cmd missing = sh("timeout 60 " + kView + " --config " + (dir / "none.cfg").string());
-  EXPECT_NE(missing.rc, 0);
+  EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.out.find("none.cfg: cannot read"), std::string::npos) << missing.out;
 }
 
@@ -186,7 +169,7 @@ TEST(View, ConfigSetsResolution) {
   const fs::path cfg = dir / "view.cfg", shot = dir / "shot.png";
   std::ofstream(cfg) << "# a small window\nwidth = 80   # pixels\nheight = 50\nkey.screenshot = F12\n";
   Cmd v = view_in_xvfb("paper:f8 --backend cpu --config " + cfg.string() + " --frames 1 --screenshot " + shot.string());
-  ASSERT_EQ(v.rc, 0) << v.out;
+  ASSERT_EQ(v.exit_code, 0) << v.out;
   int w = 0, h = 0;
   raio::read_image_rgb(shot, w, h);
   EXPECT_EQ(w, 80);

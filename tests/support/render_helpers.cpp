@@ -20,9 +20,11 @@ std::filesystem::path temp_dir(const std::string& name) {
   return dir;
 }
 
-CommandResult run_raio(const std::string& args) {
+CommandResult run_raio(const std::string& args) { return run_command(std::string(RAIO_EXE) + " " + args); }
+
+CommandResult run_command(const std::string& command) {
   CommandResult r;
-  const std::string cmd = std::string(RAIO_EXE) + " " + args + " 2>&1";
+  const std::string cmd = command + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};

@@ -19,6 +19,8 @@ struct CommandResult {
   int exit_code = -1;
   std::string out;  // stdout and stderr, together
 };
+// Runs a shell command line, stderr folded into stdout.
+CommandResult run_command(const std::string& command);
 // Runs `raio <args>` (the built binary) through the shell.
 CommandResult run_raio(const std::string& args);
 
