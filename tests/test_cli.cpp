@@ -108,6 +108,8 @@ TEST(Cli, BadInputFailsCleanly) {
   expect_clean_failure("render paper:nope" + o, out, "paper:nope");
   expect_clean_failure("render paper:f9 --backend warp -o " + out.string(), out, "--backend");
   expect_clean_failure("render paper:f9 --intersect sloppy" + o, out, "--intersect");
+  expect_clean_failure("render paper:f9 --backend vulkan --device 7 -o " + out.string(), out, "--device");
+  expect_clean_failure("render paper:f9 --backend vulkan --device no-such-gpu -o " + out.string(), out, "no-such-gpu");
   expect_clean_failure("render paper:f9 --backend cpu -o " + (dir / "no/such/dir/x.png").string(),
                        dir / "no/such/dir/x.png", "does not exist");
   expect_clean_failure("render paper:f9 --backend cpu -o " + (dir / "x.bmpx").string(), dir / "x.bmpx", "format");

@@ -30,10 +30,11 @@ std::string lower(std::string s) {
   return s;
 }
 
+// On the error's one line: " devices are [0] name (type); [1] ...".
 std::string device_list_text(const std::vector<DeviceInfo>& devices) {
   std::string s;
   for (const auto& d : devices) {
-    s += "\n  [" + std::to_string(d.index) + "] " + d.name + " (" + d.type + ")";
+    s += (s.empty() ? " devices are [" : "; [") + std::to_string(d.index) + "] " + d.name + " (" + d.type + ")";
     if (!d.usable()) s += ": unusable, " + d.why_unusable();
   }
   return s.empty() ? " (none)" : s;
@@ -133,7 +134,7 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
         if (d.type == type && d.usable()) return d.index;
     for (const auto& d : devices)
       if (d.usable()) return d.index;
-    throw Error("vulkan", "no usable Vulkan device:" + device_list_text(devices));
+    throw Error("vulkan", "no usable Vulkan device;" + device_list_text(devices));
   }
   std::uint32_t index = 0;
   auto [end, ec] = std::from_chars(spec.data(), spec.data() + spec.size(), index);
@@ -141,14 +142,14 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& devices, const std::s
   if (ec == std::errc() && end == spec.data() + spec.size()) {
     for (const auto& d : devices)
       if (d.index == index) pick = &d;
-    if (!pick) throw Error("--device", "no Vulkan device " + spec + ":" + device_list_text(devices));
+    if (!pick) throw Error("--device", "no Vulkan device " + spec + ";" + device_list_text(devices));
   } else {
     for (const auto& d : devices)
       if (lower(d.name).find(lower(spec)) != std::string::npos) {
         pick = &d;
         break;
       }
-    if (!pick) throw Error("--device", "no Vulkan device named like '" + spec + "':" + device_list_text(devices));
+    if (!pick) throw Error("--device", "no Vulkan device named like '" + spec + "';" + device_list_text(devices));
   }
   if (!pick->usable()) throw Error("--device", pick->name + " cannot run raio: " + pick->why_unusable());
   return pick->index;
