@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <OpenImageIO/imageio.h>
@@ -44,6 +45,14 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
   if (!fs::is_directory(dir, ec)) throw Error(where, "output folder '" + dir.string() + "' does not exist");
   if (::access(dir.c_str(), W_OK) != 0) throw Error(where, "output folder '" + dir.string() + "' is not writable");
   if (fs::is_directory(path, ec)) throw Error(where, "is a folder");
+  // Permission bits do not tell everything (root, read-only mounts, /proc): create and remove
+  // a probe file where the temporary image will go, so the render never starts in vain.
+  const fs::path probe = dir / ("." + path.filename().string() + ".probe");
+  {
+    std::ofstream f(probe);
+    if (!f) throw Error(where, "cannot create files in folder '" + dir.string() + "'");
+  }
+  fs::remove(probe, ec);
   return fmt;
 }
 

@@ -34,6 +34,7 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   job.camera_name = desc.name;
   job.camera = make_camera(desc, settings.width, settings.height);
   job.prepared = prepare_scene(scene, settings.accel);
+  if (settings.accel == Accel::auto_select) job.notes.push_back("acceleration: " + job.prepared.accel_reason);
   if (job.prepared.lights.empty() && settings.kind == FrameKind::render) {
     job.prepared.lights.push_back(default_light(scene.bounds, job.camera));
     job.notes.push_back("no lights in the scene: added a default point light");
@@ -61,7 +62,6 @@ gpu::FrameParams frame_params(const RenderJob& job) {
   if (job.prepared.uses_bvh) fp.flags |= gpu::RAIO_FLAG_USE_BVH;
   if (s.aov) fp.flags |= gpu::RAIO_FLAG_WRITE_AOV;
   fp.ambient = s.ambient;
-  fp.scene_scale = 1.0f;
   return fp;
 }
 

@@ -181,7 +181,6 @@ void check_frame(const Frame& f) {
     fp.triangle_count = std::uint32_t(ps.triangles.size());
     fp.flags = f.aov ? RAIO_FLAG_WRITE_AOV : 0u;
     fp.ambient = {0.05f, 0.05f, 0.06f};
-    fp.scene_scale = 6.0f;
     std::vector<glm::vec4> film_vk(fp.tile_pixels, glm::vec4(0.0f)), film_ref = film_vk;
     std::vector<AovItem> aov_vk(fp.tile_pixels), aov_ref(fp.tile_pixels);
     std::vector<PassTime> times;

@@ -74,8 +74,6 @@ void run(const RenderOptions& o) {
     std::fprintf(stderr, "raio: warning: %s: dropped %zu zero-area and %zu non-finite triangles\n",
                  scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
   RenderJob job = make_render_job(scene, s);
-  if (!o.quiet)
-    for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
   if (!o.print_graph.empty()) {
     const std::size_t tile = std::min<std::size_t>(std::size_t(s.width) * s.height, 1u << 20);
     RenderGraph g = graph_for(job, tile);
@@ -83,6 +81,9 @@ void run(const RenderOptions& o) {
   }
 
   BackendChoice choice = choose_backend(o.backend);
+  // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
+  if (!o.quiet)
+    for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
   if (!o.quiet && !choice.reason.empty())
     std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
   choice.backend->load_scene(job.prepared);

@@ -149,7 +149,7 @@ struct FrameParams {
   uint node_count;
   uint flags;
   vec3 ambient;  // ambient light of the paper's model, 0 by default
-  float scene_scale;
+  float pad0;
 };
 
 RAIO_NAMESPACE_END
