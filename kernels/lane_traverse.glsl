@@ -68,6 +68,35 @@ bool lane_pop(inout int sp, inout uint ref, inout uint count, float bound) {
   return false;
 }
 
+// lane_descend for any-hit: the child the ray enters LATER is taken first (the other pushed).
+// A shadow ray starts on a surface, inside the boxes around its origin, whose triangles are
+// the ones it leaves from and rarely block it; its blockers lie farther along. Any order gives
+// the same answer (any hit in (0, tmax) counts). The bound never shrinks, so every pushed entry
+// is still within it when popped (intersect_box's tnear <= min(tfar, bound) * RAIO_SLAB_PAD,
+// lane_pop's limit): no entry distance is kept.
+bool lane_descend_any(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, float bound) {
+  BvhNode l = RAIO_NODE(ref);
+  BvhNode r = RAIO_NODE(ref + 1u);
+  float tl = intersect_box(org, inv, l.bmin, l.bmax, bound);
+  float tr = intersect_box(org, inv, r.bmin, r.bmax, bound);
+  bool take_l = tl >= 0.0 && (tr < 0.0 || tl > tr);
+  if (tl >= 0.0 && tr >= 0.0) {
+    lane_stack_ref[sp] = take_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
+    ++sp;
+  }
+  ref = take_l ? l.child_or_first : r.child_or_first;
+  count = take_l ? l.count : r.count;
+  return tl >= 0.0 || tr >= 0.0;
+}
+
+bool lane_pop_any(inout int sp, inout uint ref, inout uint count) {
+  if (sp == 0) return false;
+  --sp;
+  ref = lane_stack_ref[sp] >> 8u;
+  count = lane_stack_ref[sp] & 255u;
+  return true;
+}
+
 HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   HitItem hit;
   hit.t = tmax;
@@ -126,7 +155,7 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   while (true) {
     bool done = false;
     while (count == 0u) {
-      if (!lane_descend(sp, ref, count, org, inv, bound) && !lane_pop(sp, ref, count, bound)) {
+      if (!lane_descend_any(sp, ref, count, org, inv, bound) && !lane_pop_any(sp, ref, count)) {
         done = true;
         break;
       }
@@ -137,7 +166,7 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
       if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, tmax, mt, tuv)) return true;
     }
     count = 0u;
-    if (!lane_pop(sp, ref, count, bound)) break;
+    if (!lane_pop_any(sp, ref, count)) break;
   }
   return false;
 }
