@@ -24,6 +24,24 @@ std::string lower_ext(const fs::path& p) {
 }
 }  // namespace
 
+void check_writable_file(const fs::path& path) {
+  const std::string where = path.string();
+  fs::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(where, "output folder '" + dir.string() + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0) throw Error(where, "output folder '" + dir.string() + "' is not writable");
+  if (fs::is_directory(path, ec)) throw Error(where, "is a folder");
+  // Permission bits do not tell everything (root, read-only mounts, /proc): create and remove
+  // a probe file where the temporary image will go, so the render never starts in vain.
+  const fs::path probe = dir / ("." + path.filename().string() + ".probe");
+  {
+    std::ofstream f(probe);
+    if (!f) throw Error(where, "cannot create files in folder '" + dir.string() + "'");
+  }
+  fs::remove(probe, ec);
+}
+
 ImageFormat check_output_path(const fs::path& path, const std::vector<std::string>& aovs) {
   const std::string where = path.string();
   const std::string ext = lower_ext(path);
@@ -39,20 +57,7 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
       throw Error("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
     if (fmt != ImageFormat::exr) throw Error(where, "AOV channels need an .exr output");
   }
-  fs::path dir = path.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error(where, "output folder '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0) throw Error(where, "output folder '" + dir.string() + "' is not writable");
-  if (fs::is_directory(path, ec)) throw Error(where, "is a folder");
-  // Permission bits do not tell everything (root, read-only mounts, /proc): create and remove
-  // a probe file where the temporary image will go, so the render never starts in vain.
-  const fs::path probe = dir / ("." + path.filename().string() + ".probe");
-  {
-    std::ofstream f(probe);
-    if (!f) throw Error(where, "cannot create files in folder '" + dir.string() + "'");
-  }
-  fs::remove(probe, ec);
+  check_writable_file(path);
   return fmt;
 }
 

@@ -12,6 +12,10 @@ namespace raio {
 
 enum class ImageFormat { png, exr };
 
+// Throws raio::Error(where = path) unless a file can be created at path: the folder exists, is
+// writable (checked by creating and removing a probe file) and path is not a folder.
+void check_writable_file(const std::filesystem::path& path);
+
 // Throws raio::Error(where = path) for an unknown extension, a missing or unwritable folder,
 // or AOVs requested for a format that cannot hold them. Run before rendering.
 ImageFormat check_output_path(const std::filesystem::path& path, const std::vector<std::string>& aovs);

@@ -121,6 +121,8 @@ TEST(Cli, BadInputFailsCleanly) {
     expect_clean_failure("render paper:f9 --backend cpu -o " + (dir / "ro/x.png").string(), dir / "ro/x.png",
                          "not writable");
   expect_clean_failure("render paper:f9 --backend cpu -o /proc/raio-test.png", "/proc/raio-test.png", "raio");
+  // An unwritable stats file fails before the render: no image is left behind either.
+  expect_clean_failure("render paper:f9" + o + " --stats /proc/raio-stats.json", out, "raio-stats.json");
 }
 
 TEST(Cli, NoVulkanDriver) {

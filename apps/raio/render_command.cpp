@@ -30,12 +30,6 @@ struct RenderOptions {
   bool quiet = false;
 };
 
-void check_writable_file(const std::string& path) {
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  if (!std::filesystem::is_directory(dir)) throw Error(path, "folder '" + dir.string() + "' does not exist");
-}
-
 std::string stage_summary(const FrameStats& s) {
   std::string out;
   char buf[96];
