@@ -39,8 +39,9 @@ struct PassAccum {
 
 class CpuBackend final : public Backend {
  public:
-  explicit CpuBackend(int threads)
+  CpuBackend(int threads, std::size_t batch_pixels)
       : threads_(threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()))),
+        batch_(std::max<std::size_t>(batch_pixels, 1)),
         arena_(threads_) {}
 
   std::string name() const override { return "cpu"; }
@@ -63,7 +64,7 @@ class CpuBackend final : public Backend {
                    const gpu::Camera& camera, TileTarget target, std::vector<PassTime>& timings) override {
     const FrameGraph& g = rg.graph;
     const std::size_t n = fp.tile_pixels;
-    const std::size_t batches = (n + kBatchPixels - 1) / kBatchPixels;
+    const std::size_t batches = (n + batch_ - 1) / batch_;
     const std::size_t lights = fp.light_count;
     tbb::enumerable_thread_specific<BatchBuffers> buffers;
     tbb::enumerable_thread_specific<std::vector<PassAccum>> accums(std::vector<PassAccum>(g.pass_count()));
@@ -73,10 +74,11 @@ class CpuBackend final : public Backend {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batches, 1), [&](const tbb::blocked_range<std::size_t>& r) {
         BatchBuffers& buf = buffers.local();
         std::vector<PassAccum>& acc = accums.local();
-        if (buf.hits.size() < kBatchPixels) buf.reserve(kBatchPixels, lights);
+        if (buf.hits.size() < batch_ || buf.shadows.size() < batch_ * std::max<std::size_t>(lights, 1))
+          buf.reserve(batch_, lights);
         for (std::size_t b = r.begin(); b != r.end(); ++b) {
-          const std::size_t first = b * kBatchPixels;
-          const std::size_t count = std::min(kBatchPixels, n - first);
+          const std::size_t first = b * batch_;
+          const std::size_t count = std::min(batch_, n - first);
           for (std::uint32_t s = 0; s < samples; ++s) {
             gpu::FrameParams sfp = fp;
             sfp.sample_index = fp.sample_index + s;
@@ -206,6 +208,7 @@ class CpuBackend final : public Backend {
   }
 
   int threads_;
+  std::size_t batch_;
   tbb::task_arena arena_;
   PreparedScene scene_;
   gpu::SceneView view_{};
@@ -214,7 +217,9 @@ class CpuBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_cpu_backend(int threads) { return std::make_unique<CpuBackend>(threads); }
+std::unique_ptr<Backend> make_cpu_backend(int threads, std::size_t batch_pixels) {
+  return std::make_unique<CpuBackend>(threads, batch_pixels);
+}
 
 std::string cpu_description() {
   std::string s = "x86-64";

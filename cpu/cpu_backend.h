@@ -12,8 +12,9 @@ namespace raio::cpu {
 // Pixels per batch: rays, hits and shadow rays of one batch stay within a 256 KiB L2.
 inline constexpr std::size_t kBatchPixels = 2048;
 
-// threads <= 0: all hardware threads.
-std::unique_ptr<Backend> make_cpu_backend(int threads);
+// threads <= 0: all hardware threads. batch_pixels as large as the tile runs each pass over the
+// whole tile before the next (the plain stream schedule), for comparison.
+std::unique_ptr<Backend> make_cpu_backend(int threads, std::size_t batch_pixels = kBatchPixels);
 
 // "x86-64, AVX2" style summary of the CPU the backend runs on.
 std::string cpu_description();

@@ -65,3 +65,20 @@ TEST(Determinism, SeedChangesOnlyJitteredRenders) {
   RenderResult d = test::render_with(s, *cpu, rs);
   EXPECT_FALSE(same_bits(c.image, d.image));
 }
+
+TEST(Determinism, SameImageForAnyCpuBatchSize) {
+  // The fused schedule (2048-pixel batches) and the plain stream schedule (one batch per tile)
+  // run the same passes in the same per-pixel order.
+  Scene s = mirror_f9();
+  RenderSettings rs;
+  rs.width = 70;
+  rs.height = 40;
+  rs.spp = 2;
+  rs.depth = 2;
+  auto fused = cpu::make_cpu_backend(2);
+  auto stream = cpu::make_cpu_backend(1, 70 * 40);
+  auto odd = cpu::make_cpu_backend(2, 333);
+  RenderResult a = test::render_with(s, *fused, rs);
+  EXPECT_TRUE(same_bits(a.image, test::render_with(s, *stream, rs).image));
+  EXPECT_TRUE(same_bits(a.image, test::render_with(s, *odd, rs).image));
+}

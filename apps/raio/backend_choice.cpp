@@ -11,7 +11,7 @@ namespace raio::app {
 BackendChoice choose_backend(const BackendRequest& req) {
   BackendChoice c;
   if (req.backend == "cpu") {
-    c.backend = cpu::make_cpu_backend(req.threads);
+    c.backend = cpu::make_cpu_backend(req.threads, req.cpu_batch ? req.cpu_batch : cpu::kBatchPixels);
     return c;
   }
   if (req.backend == "vulkan") {
@@ -35,7 +35,7 @@ BackendChoice choose_backend(const BackendRequest& req) {
 #else
   c.reason = "auto: built without Vulkan";
 #endif
-  c.backend = cpu::make_cpu_backend(req.threads);
+  c.backend = cpu::make_cpu_backend(req.threads, req.cpu_batch ? req.cpu_batch : cpu::kBatchPixels);
   return c;
 }
 

@@ -10,6 +10,7 @@ namespace raio::app {
 struct BackendRequest {
   std::string backend = "auto";  // auto, cpu, vulkan
   int threads = 0;
+  std::size_t cpu_batch = 0;  // 0: the CPU backend's default
   std::string device;  // Vulkan device index or name
   bool validation = false;
 };

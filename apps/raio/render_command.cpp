@@ -121,6 +121,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
   cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all)")->capture_default_str();
   cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
+  cmd->add_option("--cpu-batch", o->backend.cpu_batch,
+                  "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
   cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
   cmd->add_flag("--validation", o->backend.validation, "Enable Vulkan validation; fail on any message");
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
