@@ -161,6 +161,13 @@ void embree_intersect1(const Embree& e, const Workload& w, std::vector<unsigned>
   });
 }
 
+// Lane k of a 16-ray packet, the same fields for closest-hit and occlusion packets.
+void set_lane(RTCRay16& r, int k, const glm::vec3& org, const glm::vec3& dir, float tmax) {
+  r.org_x[k] = org.x, r.org_y[k] = org.y, r.org_z[k] = org.z;
+  r.dir_x[k] = dir.x, r.dir_y[k] = dir.y, r.dir_z[k] = dir.z;
+  r.tnear[k] = 0.0f, r.tfar[k] = tmax, r.mask[k] = ~0u, r.time[k] = 0.0f, r.flags[k] = 0;
+}
+
 void embree_intersect16(const Embree& e, const Workload& w, std::vector<unsigned>& prim) {
   batched(w.primary.size(), [&](std::size_t lo, std::size_t n) {
     RTCIntersectContext ctx;
@@ -173,10 +180,7 @@ void embree_intersect16(const Embree& e, const Workload& w, std::vector<unsigned
         std::size_t i = p + k;
         valid[k] = i < lo + n ? -1 : 0;
         const gpu::RayItem& r = w.primary[std::min(i, lo + n - 1)];
-        rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
-        rh.ray.dir_x[k] = r.dir.x, rh.ray.dir_y[k] = r.dir.y, rh.ray.dir_z[k] = r.dir.z;
-        rh.ray.tnear[k] = 0.0f, rh.ray.tfar[k] = r.tmax, rh.ray.mask[k] = ~0u;
-        rh.ray.time[k] = 0.0f, rh.ray.flags[k] = 0;
+        set_lane(rh.ray, k, r.origin, r.dir, r.tmax);
         rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       }
       rtcIntersect16(valid, e.scene, &ctx, &rh);
@@ -214,9 +218,7 @@ void embree_occluded16(const Embree& e, const Workload& w, std::vector<std::uint
         std::size_t i = p + k;
         valid[k] = i < lo + n ? -1 : 0;
         const gpu::ShadowItem& s = w.shadow[std::min(i, lo + n - 1)];
-        r.org_x[k] = s.origin.x, r.org_y[k] = s.origin.y, r.org_z[k] = s.origin.z;
-        r.dir_x[k] = s.dir.x, r.dir_y[k] = s.dir.y, r.dir_z[k] = s.dir.z;
-        r.tnear[k] = 0.0f, r.tfar[k] = s.tmax, r.mask[k] = ~0u, r.time[k] = 0.0f, r.flags[k] = 0;
+        set_lane(r, k, s.origin, s.dir, s.tmax);
       }
       rtcOccluded16(valid, e.scene, &ctx, &r);
       for (int k = 0; k < 16 && p + k < lo + n; ++k) occ[p + k] = r.tfar[k] < 0.0f ? 1 : 0;

@@ -89,8 +89,7 @@ void run(const RenderOptions& o) {
 
   write_image(o.output, result, o.aov);
   if (!o.stats.empty()) {
-    nlohmann::json j = stats_json(job, result);
-    if (job.prepared.uses_bvh) j["bvh"]["build_ms"] = job.prepared.bvh.build_ms;
+    const nlohmann::json j = stats_json(job, result);
     const std::string tmp = o.stats + ".tmp";
     {
       std::ofstream f(tmp);
