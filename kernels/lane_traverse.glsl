@@ -15,15 +15,21 @@
 // (A packet variant that walks one node sequence per subgroup was measured: slower, since
 // lavapipe's votes are per-lane loops and a texel fetch costs the same at one address.)
 
+// The box test is intersect_box_signs (shared/box_intersect.h): intersect_box's answer
+// without float min/max, which lavapipe makes three instructions each.
+float lane_box(vec3 org, vec3 inv, bvec3 neg, vec3 bmin, vec3 bmax, float tmax) {
+  return intersect_box_signs(org, inv, neg, bmin, bmax, tmax);
+}
+
 // The shared intersect_one with safe_inverse(dir) passed in: the same values, three
 // divisions fewer per test.
-bool lane_intersect_one(Triangle tri, WatertightRay wr, vec3 org, vec3 dir, vec3 inv, float tmax, bool mt,
-                        out vec3 tuv) {
+bool lane_intersect_one(Triangle tri, WatertightRay wr, vec3 org, vec3 dir, vec3 inv, bvec3 neg, float tmax,
+                        bool mt, out vec3 tuv) {
   bool hit = mt ? intersect_mt_epsilon(org, dir, tri.v0, tri.v1, tri.v2, tmax, tuv)
                 : intersect_watertight(wr, org, tri.v0, tri.v1, tri.v2, tmax, tuv);
   vec3 lo = min(min(tri.v0, tri.v1), tri.v2);
   vec3 hi = max(max(tri.v0, tri.v1), tri.v2);
-  return hit && intersect_box(org, inv, lo, hi, tuv.x * RAIO_T_MARGIN) >= 0.0;
+  return hit && lane_box(org, inv, neg, lo, hi, tuv.x * RAIO_T_MARGIN) >= 0.0;
 }
 
 // The stack, one entry per level at most (the builder bounds depth by 60). An entry is a node
@@ -35,16 +41,16 @@ float lane_stack_tnear[RAIO_BVH_STACK];
 
 // One step at an interior node whose children are (ref, ref + 1): go to the child the ray
 // enters (both: the nearer, the other pushed). False: neither, pop.
-bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, float bound) {
+bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, bvec3 neg, float bound) {
   BvhNode l = RAIO_NODE(ref);
   BvhNode r = RAIO_NODE(ref + 1u);
-  float tl = intersect_box(org, inv, l.bmin, l.bmax, bound);
-  float tr = intersect_box(org, inv, r.bmin, r.bmax, bound);
+  float tl = lane_box(org, inv, neg, l.bmin, l.bmax, bound);
+  float tr = lane_box(org, inv, neg, r.bmin, r.bmax, bound);
   bool near_l = tl >= 0.0 && (tr < 0.0 || tl <= tr);
   if (tl >= 0.0 && tr >= 0.0) {
+    ++sp;
     lane_stack_ref[sp] = near_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
     lane_stack_tnear[sp] = near_l ? tr : tl;
-    ++sp;
   }
   ref = near_l ? l.child_or_first : r.child_or_first;
   count = near_l ? l.count : r.count;
@@ -54,18 +60,18 @@ bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3
 // Pops the next entry still within the bound. Its box's exit distance was within the bound
 // when pushed and the bound only shrinks, so comparing the entry distance alone gives what
 // testing the box again would (min commutes with the rounded scaling by RAIO_SLAB_PAD).
+// Closest-hit entries sit at 1..sp above a sentinel at 0 whose entry distance (-1) passes
+// every limit, so the loop that skips culled entries has one load and one compare per entry
+// and the reference is loaded once, after it.
 bool lane_pop(inout int sp, inout uint ref, inout uint count, float bound) {
   float limit = bound * RAIO_SLAB_PAD;
-  while (sp > 0) {
-    --sp;
-    if (lane_stack_tnear[sp] <= limit) {
-      uint packed = lane_stack_ref[sp];
-      ref = packed >> 8u;
-      count = packed & 255u;
-      return true;
-    }
-  }
-  return false;
+  int s = sp;
+  while (lane_stack_tnear[s] > limit) --s;
+  uint packed = lane_stack_ref[s];
+  ref = packed >> 8u;
+  count = packed & 255u;
+  sp = max(s - 1, 0);
+  return s > 0;
 }
 
 // lane_descend for any-hit: the child the ray enters LATER is taken first (the other pushed).
@@ -74,11 +80,11 @@ bool lane_pop(inout int sp, inout uint ref, inout uint count, float bound) {
 // the same answer (any hit in (0, tmax) counts). The bound never shrinks, so every pushed entry
 // is still within it when popped (intersect_box's tnear <= min(tfar, bound) * RAIO_SLAB_PAD,
 // lane_pop's limit): no entry distance is kept.
-bool lane_descend_any(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, float bound) {
+bool lane_descend_any(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, bvec3 neg, float bound) {
   BvhNode l = RAIO_NODE(ref);
   BvhNode r = RAIO_NODE(ref + 1u);
-  float tl = intersect_box(org, inv, l.bmin, l.bmax, bound);
-  float tr = intersect_box(org, inv, r.bmin, r.bmax, bound);
+  float tl = lane_box(org, inv, neg, l.bmin, l.bmax, bound);
+  float tr = lane_box(org, inv, neg, r.bmin, r.bmax, bound);
   bool take_l = tl >= 0.0 && (tr < 0.0 || tl > tr);
   if (tl >= 0.0 && tr >= 0.0) {
     lane_stack_ref[sp] = take_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
@@ -107,8 +113,11 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   WatertightRay wr = watertight_setup(dir);
   bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
   vec3 inv = safe_inverse(dir);
+  bvec3 neg = lessThan(inv, vec3(0.0));
   BvhNode root = RAIO_NODE(0u);
-  if (intersect_box(org, inv, root.bmin, root.bmax, hit.t * RAIO_T_MARGIN) < 0.0) return hit;
+  if (lane_box(org, inv, neg, root.bmin, root.bmax, hit.t * RAIO_T_MARGIN) < 0.0) return hit;
+  lane_stack_tnear[0] = -1.0;
+  lane_stack_ref[0] = 0u;
   int sp = 0;
   uint ref = root.child_or_first;
   uint count = root.count;
@@ -117,7 +126,7 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
     // still descending does not make the others run a masked triangle test on every step.
     bool done = false;
     while (count == 0u) {
-      if (!lane_descend(sp, ref, count, org, inv, hit.t * RAIO_T_MARGIN) &&
+      if (!lane_descend(sp, ref, count, org, inv, neg, hit.t * RAIO_T_MARGIN) &&
           !lane_pop(sp, ref, count, hit.t * RAIO_T_MARGIN)) {
         done = true;
         break;
@@ -127,7 +136,7 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
     for (uint i = ref; i < ref + count; ++i) {
       Triangle tri = RAIO_TRIANGLE(i);
       vec3 tuv;
-      if (lane_intersect_one(tri, wr, org, dir, inv, hit.t * RAIO_T_MARGIN, mt, tuv) &&
+      if (lane_intersect_one(tri, wr, org, dir, inv, neg, hit.t * RAIO_T_MARGIN, mt, tuv) &&
           (tuv.x < hit.t || (tuv.x == hit.t && hit.prim != RAIO_NO_HIT && tri.id < hit_id))) {
         hit.t = tuv.x;
         hit.u = tuv.y;
@@ -146,16 +155,17 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   WatertightRay wr = watertight_setup(dir);
   bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
   vec3 inv = safe_inverse(dir);
+  bvec3 neg = lessThan(inv, vec3(0.0));
   float bound = tmax * RAIO_T_MARGIN;
   BvhNode root = RAIO_NODE(0u);
-  if (intersect_box(org, inv, root.bmin, root.bmax, bound) < 0.0) return false;
+  if (lane_box(org, inv, neg, root.bmin, root.bmax, bound) < 0.0) return false;
   int sp = 0;
   uint ref = root.child_or_first;
   uint count = root.count;
   while (true) {
     bool done = false;
     while (count == 0u) {
-      if (!lane_descend_any(sp, ref, count, org, inv, bound) && !lane_pop_any(sp, ref, count)) {
+      if (!lane_descend_any(sp, ref, count, org, inv, neg, bound) && !lane_pop_any(sp, ref, count)) {
         done = true;
         break;
       }
@@ -163,7 +173,7 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
     if (done) break;
     for (uint i = ref; i < ref + count; ++i) {
       vec3 tuv;
-      if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, tmax, mt, tuv)) return true;
+      if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, neg, tmax, mt, tuv)) return true;
     }
     count = 0u;
     if (!lane_pop_any(sp, ref, count)) break;
