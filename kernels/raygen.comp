@@ -12,13 +12,12 @@
 // by the ray's pixel.
 uint block_order(FrameParams f, uint i) {
   uint pair = 2u * f.width;
-  if (f.width % 4u != 0u || f.tile_offset % pair != 0u || f.tile_pixels % pair != 0u) return i;
-  // i / pair through a float division: lavapipe scalarizes an integer division into eight,
-  // the float one is one vector instruction. Both operands are below 2^24 (the host caps the
-  // tile), so the quotient is off by at most one before the exact integer fix-up.
-  uint row_pair = uint(float(i) / float(pair));
-  row_pair = row_pair * pair > i ? row_pair - 1u : (row_pair + 1u) * pair <= i ? row_pair + 1u : row_pair;
-  uint in_pair = i - row_pair * pair;
+  // exact_divmod rather than / and %: lavapipe scalarizes an integer division into eight.
+  if (f.width % 4u != 0u || exact_divmod(f.tile_offset, pair).y != 0u || exact_divmod(f.tile_pixels, pair).y != 0u)
+    return i;
+  uvec2 rp = exact_divmod(i, pair);
+  uint row_pair = rp.x;
+  uint in_pair = rp.y;
   uint block = in_pair >> 3u;
   uint k = in_pair & 7u;
   return (2u * row_pair + (k >> 2u)) * f.width + 4u * block + (k & 3u);

@@ -3,6 +3,7 @@
 // count and on both backends.
 #ifndef RAIO_RNG_H
 #define RAIO_RNG_H
+#include "exact_div.h"
 #include "portable.h"
 
 RAIO_NAMESPACE_BEGIN
@@ -29,9 +30,10 @@ RAIO_FN float rng_next(RAIO_INOUT(uint) state) {
 RAIO_FN vec2 sample_offset(uint sample_index, uint spp, RAIO_INOUT(uint) state) {
   if (spp <= 1u) return vec2(0.5f, 0.5f);
   uint nx = uint(ceil(sqrt(float(spp))));
-  uint ny = (spp + nx - 1u) / nx;
-  uint sx = sample_index % nx;
-  uint sy = sample_index / nx;
+  uint ny = exact_divmod(spp + nx - 1u, nx).x;
+  uvec2 sxy = exact_divmod(sample_index, nx);
+  uint sx = sxy.y;
+  uint sy = sxy.x;
   float jx = rng_next(state);
   float jy = rng_next(state);
   return vec2((float(sx) + jx) / float(nx), (float(sy) + jy) / float(ny));

@@ -4,6 +4,7 @@
 #ifndef RAIO_STAGES_H
 #define RAIO_STAGES_H
 #include "camera_ray.h"
+#include "exact_div.h"
 #include "layout.h"
 #include "phong.h"
 #include "ray_offset.h"
@@ -18,7 +19,8 @@ RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint l
   uint pixel = fp.tile_offset + local;
   uint state = rng_seed(pixel, fp.sample_index, fp.seed);
   vec2 off = sample_offset(fp.sample_index, fp.spp, state);
-  vec2 px = vec2(float(pixel % fp.width), float(pixel / fp.width)) + off;
+  uvec2 row_col = exact_divmod(pixel, fp.width);
+  vec2 px = vec2(float(row_col.y), float(row_col.x)) + off;
   RayItem r;
   camera_ray(cam, px, r.origin, r.dir);
   r.tmax = RAIO_FAR;
@@ -137,8 +139,9 @@ RAIO_FN AovItem aov_miss() {
 // The paper's F5 and F6 tests: raster-only fills, one colour per pixel from its x or y.
 RAIO_FN vec3 fill_color(RAIO_IN(FrameParams) fp, uint local, bool by_x) {
   uint pixel = fp.tile_offset + local;
-  float x = float(pixel % fp.width) / float(max(fp.width, 2u) - 1u);
-  float y = float(pixel / fp.width) / float(max(fp.height, 2u) - 1u);
+  uvec2 row_col = exact_divmod(pixel, fp.width);
+  float x = float(row_col.y) / float(max(fp.width, 2u) - 1u);
+  float y = float(row_col.x) / float(max(fp.height, 2u) - 1u);
   return by_x ? vec3(x, 1.0f - x, 0.5f) : vec3(0.5f, y, 1.0f - y);
 }
 

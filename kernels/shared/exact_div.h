@@ -1,0 +1,22 @@
+// Integer quotient and remainder through a float division. On lavapipe (and other SIMD
+// compilers without a vector integer divide) a uint division is scalarized, one hardware
+// divide per lane; the float one is a single vector instruction. Exact, not approximate:
+// float(a) / float(b) is within 3 * 2^-24 relative (2.5 ulp division still leaves it within
+// one) of a / b, so for quotients below 2^21 the truncated value is off by at most one and
+// the integer fix-up makes it floor(a / b). Callers divide pixel and sample indices by image
+// widths and sample-grid sides, far inside that range (and a + b below 2^32).
+#ifndef RAIO_EXACT_DIV_H
+#define RAIO_EXACT_DIV_H
+#include "portable.h"
+
+RAIO_NAMESPACE_BEGIN
+
+// (a / b, a % b) for b > 0.
+RAIO_FN uvec2 exact_divmod(uint a, uint b) {
+  uint q = uint(float(a) / float(b));
+  q = (q * b > a) ? q - 1u : (((q + 1u) * b <= a) ? q + 1u : q);
+  return uvec2(q, a - q * b);
+}
+
+RAIO_NAMESPACE_END
+#endif
