@@ -3,6 +3,9 @@
 // Fails, never skips, when no Vulkan device exists.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
 #include "engine/stability_cases.h"
 #include "scenes/scene_source.h"
 #include "support/cross_backend.h"
@@ -49,6 +52,22 @@ TEST(VulkanCrossBackend, PaperF9RowPairTiles) {
   Case c{"paper:f9", base(128, 96)};
   c.settings.max_tile_pixels = 2 * 128 * 10;  // five tiles of ten row pairs, the last partial
   compare(c);
+}
+
+// On lavapipe raygen deals a tile's row pairs over the device's thread ranges
+// (kernels/raygen.comp deal_rows; LP_NUM_THREADS of them). Three threads over ten row pairs
+// per tile leave a remainder row that keeps its place; the image must not change.
+TEST(VulkanCrossBackend, PaperF9RowsDealtOverThreeLavapipeThreads) {
+  const char* old = std::getenv("LP_NUM_THREADS");
+  std::string saved = old ? old : "";
+  setenv("LP_NUM_THREADS", "3", 1);
+  Case c{"paper:f9", base(128, 96)};
+  c.settings.max_tile_pixels = 2 * 128 * 10;
+  compare(c);
+  if (old)
+    setenv("LP_NUM_THREADS", saved.c_str(), 1);
+  else
+    unsetenv("LP_NUM_THREADS");
 }
 
 TEST(VulkanCrossBackend, PaperF9WidthNotDivisibleByFour) { compare({"paper:f9", base(130, 66)}); }

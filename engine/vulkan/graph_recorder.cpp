@@ -136,7 +136,8 @@ RecordedTile record_graph(const RecordTarget& t, const RenderGraph& rg, const gp
                                 nullptr);
         bound_set = par;
       }
-      push.pass = {p.bounce, contains(p.writes, rg.aov) ? 1u : 0u, 0u, 0u};
+      push.pass = {p.bounce, contains(p.writes, rg.aov) ? 1u : 0u, t.dispatch_ranges,
+                   fp.tile_pixels / (2 * fp.width) / std::max<std::uint32_t>(t.dispatch_ranges, 1)};
 
       if (consumes_queue(p.kernel) && !prepared[p.bounce]) {
         // Turn this bounce's device count into dispatch arguments, empty the next queue.

@@ -27,6 +27,7 @@ struct RecordTarget {
   VkBuffer counters = VK_NULL_HANDLE;
   VkBuffer dispatch = VK_NULL_HANDLE;
   std::uint32_t spec_flags = 0;  // fp.flags as the pipelines are specialized
+  std::uint32_t dispatch_ranges = 1;  // gpu::PassParams::dispatch_ranges
 };
 
 struct RecordedTile {

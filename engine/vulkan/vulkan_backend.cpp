@@ -1,8 +1,12 @@
 #include "vulkan_backend.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <string_view>
+#include <thread>
 
 #include "buffer.h"
 #include "command_slot.h"
@@ -18,6 +22,22 @@
 
 namespace raio::vk {
 namespace {
+
+// How many contiguous ranges of workgroups the device splits one dispatch into. lavapipe
+// gives each of its threads one T-th of a dispatch, in order (lp_cs_tpool.c), T being
+// LP_NUM_THREADS or else the CPU count (lp_screen.c); raygen deals rows over the T ranges so
+// no thread gets only the costly band of a tile. A GPU schedules workgroups dynamically: 1.
+std::uint32_t dispatch_ranges(const DeviceInfo& d) {
+  if (d.name.find("llvmpipe") == std::string::npos) return 1;
+  std::uint32_t t = std::thread::hardware_concurrency();
+  if (const char* env = std::getenv("LP_NUM_THREADS")) {
+    std::string_view v(env);
+    std::uint32_t n = 0;
+    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+    if (ec == std::errc() && end == v.data() + v.size()) t = n;
+  }
+  return std::clamp<std::uint32_t>(t, 1, 32);
+}
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 constexpr VkBufferUsageFlags kTexels = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
@@ -162,6 +182,7 @@ class VulkanBackend final : public Backend {
     rt.counters = counters_.get();
     rt.dispatch = dispatch_.get();
     rt.spec_flags = spec_flags(rg, fp);
+    rt.dispatch_ranges = dispatch_ranges(ctx_.info());
     rt.physical = physical_buffers(rg);
 
     std::vector<PassTime> sums(g.pass_count());

@@ -73,8 +73,10 @@ RAIO_CONST uint RAIO_COUNTER_WORDS = 3u * RAIO_MAX_TRACKED_BOUNCES;
 struct PassParams {
   uint bounce;
   uint writes_aov;  // the pass writes the graph's AOV buffer (shade of bounce 0)
-  uint pad1;
-  uint pad2;
+  // Contiguous ranges of workgroups the device splits one dispatch into (lavapipe: one per
+  // thread, lp_cs_tpool.c), for raygen to deal rows over; 1 on a GPU.
+  uint dispatch_ranges;
+  uint range_row_pairs;  // (tile_pixels / (2 * width)) / dispatch_ranges: raygen's deal of rows
 };
 
 RAIO_NAMESPACE_END
