@@ -47,11 +47,12 @@ bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3
   float tl = lane_box(org, inv, neg, l.bmin, l.bmax, bound);
   float tr = lane_box(org, inv, neg, r.bmin, r.bmax, bound);
   bool near_l = tl >= 0.0 && (tr < 0.0 || tl <= tr);
-  if (tl >= 0.0 && tr >= 0.0) {
-    ++sp;
-    lane_stack_ref[sp] = near_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
-    lane_stack_tnear[sp] = near_l ? tr : tl;
-  }
+  // Written whether or not both children are hit (the slot above the top is free): a store
+  // under the loop's mask alone, not also under the data-dependent "both hit" mask, whose
+  // per-lane branches in lavapipe's scatter mispredict.
+  lane_stack_ref[sp + 1] = near_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
+  lane_stack_tnear[sp + 1] = near_l ? tr : tl;
+  sp += (tl >= 0.0 && tr >= 0.0) ? 1 : 0;
   ref = near_l ? l.child_or_first : r.child_or_first;
   count = near_l ? l.count : r.count;
   return tl >= 0.0 || tr >= 0.0;
@@ -86,10 +87,8 @@ bool lane_descend_any(inout int sp, inout uint ref, inout uint count, vec3 org, 
   float tl = lane_box(org, inv, neg, l.bmin, l.bmax, bound);
   float tr = lane_box(org, inv, neg, r.bmin, r.bmax, bound);
   bool take_l = tl >= 0.0 && (tr < 0.0 || tl > tr);
-  if (tl >= 0.0 && tr >= 0.0) {
-    lane_stack_ref[sp] = take_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;
-    ++sp;
-  }
+  lane_stack_ref[sp] = take_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;  // as in lane_descend
+  sp += (tl >= 0.0 && tr >= 0.0) ? 1 : 0;
   ref = take_l ? l.child_or_first : r.child_or_first;
   count = take_l ? l.count : r.count;
   return tl >= 0.0 || tr >= 0.0;
