@@ -1,7 +1,8 @@
-// exact_divmod (shared/exact_div.h) replaces / and % on pixel and sample indices in raygen,
-// so it must be exact wherever the renderer calls it: pixel indices below 32768^2 divided by
-// widths up to 32768, sample indices by sample-grid sides. Checked against the integer
-// operators at every width's hard points (multiples, one before, one after) and at random.
+// The kernels' exact_divmod (shared/exact_div.h) is divmod_by_float, which replaces / and %
+// on pixel and sample indices, so it must be exact wherever the renderer divides: pixel
+// indices below 32768^2 by widths up to 32768, sample indices by sample-grid sides. Checked
+// against the integer operators at every width's hard points (a row's first pixel, the one
+// before and the one after) and at random.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,7 +15,7 @@ namespace raio {
 namespace {
 
 void expect_exact(std::uint32_t a, std::uint32_t b) {
-  glm::uvec2 r = gpu::exact_divmod(a, b);
+  glm::uvec2 r = gpu::divmod_by_float(a, b);  // what the kernels compute
   ASSERT_EQ(r.x, a / b) << a << " / " << b;
   ASSERT_EQ(r.y, a % b) << a << " % " << b;
 }
