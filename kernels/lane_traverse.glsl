@@ -8,8 +8,9 @@
 // ray's inverse direction, and the closest hit's Triangle.id is kept rather than fetched.
 //
 // The results are the shared traversal's, bit for bit: every test is made with the same
-// functions and operands (intersect_watertight / intersect_mt_epsilon, intersect_box with
-// safe_inverse(dir), the same tmax * RAIO_T_MARGIN bounds and the same tie rule), and the
+// functions and operands (intersect_watertight / intersect_mt_epsilon, intersect_box's
+// answers from intersect_box_signs with safe_inverse(dir), the same tmax * RAIO_T_MARGIN
+// bounds and the same tie rule), and the
 // closest hit does not depend on the order triangles are tested in (see shared/traverse.h).
 // Needs RAIO_NODE / RAIO_TRIANGLE from bindings.glsl and shared/stages.h included before.
 // (A packet variant that walks one node sequence per subgroup was measured: slower, since
