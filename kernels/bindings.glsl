@@ -56,6 +56,19 @@ layout(scalar, push_constant) uniform Push {
   PassParams pass;
 };
 
+// Copies of the uniform data the kernels read, taken first thing in main() (load_uniforms):
+// lavapipe loads a uniform once for all lanes only outside all control flow; after any `if`,
+// an early return included, every load is a gather of one scalar load per lane and component
+// (a Camera is ~300 instructions that way, most of raygen).
+Camera u_camera;
+PassParams u_pass;
+Light u_lights[RAIO_MAX_LIGHTS];
+void load_uniforms() {
+  u_camera = camera;
+  u_pass = pass;
+  for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) u_lights[l] = lights[l];
+}
+
 // Three 16-byte words as vec3 + 32-bit field pairs: the shape of RayItem, ShadowItem and
 // Triangle (layout.h pins their offsets).
 #define RAIO_WORD_XYZ(w) uintBitsToFloat((w).xyz)
@@ -109,7 +122,7 @@ Material raio_material(uint i) {
 #define RAIO_NODE(i) raio_node(i)
 #define RAIO_NORMALS(i) normals[i]
 #define RAIO_MATERIAL(i) raio_material(i)
-#define RAIO_LIGHT(i) lights[i]
+#define RAIO_LIGHT(i) u_lights[i]
 
 RayItem ray_in(uint i) {
   uvec4 a = RAIO_FETCH(ray_texels, 3u * i);
@@ -219,5 +232,5 @@ FrameParams frame_params() {
 // Live items of the queue this pass consumes: every tile pixel for camera rays, else the
 // device counter that the previous bounce's shade appended to.
 uint queue_count(FrameParams f) {
-  return pass.bounce == 0u ? f.tile_pixels : counters[RAIO_COUNTER_QUEUE + pass.bounce];
+  return u_pass.bounce == 0u ? f.tile_pixels : counters[RAIO_COUNTER_QUEUE + u_pass.bounce];
 }

@@ -5,6 +5,7 @@
 #include "shared/stages.h"
 
 void main() {
+  load_uniforms();
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;

@@ -6,6 +6,7 @@
 #include "lane_traverse.glsl"
 
 void main() {
+  load_uniforms();
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;

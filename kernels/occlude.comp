@@ -10,6 +10,7 @@
 #include "lane_traverse.glsl"
 
 void main() {
+  load_uniforms();
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   uint tested = 0u;
@@ -31,5 +32,5 @@ void main() {
   }
   // One atomic per subgroup rather than per invocation: lavapipe serializes atomics.
   uint sum = subgroupAdd(tested);
-  if (subgroupElect() && sum > 0u) atomicAdd(counters[RAIO_COUNTER_SHADOW_TOTAL + pass.bounce], sum);
+  if (subgroupElect() && sum > 0u) atomicAdd(counters[RAIO_COUNTER_SHADOW_TOTAL + u_pass.bounce], sum);
 }

@@ -27,7 +27,7 @@ uint block_order(FrameParams f, uint i) {
   if (f.width % 4u != 0u || exact_divmod(f.tile_offset, pair).y != 0u || exact_divmod(f.tile_pixels, pair).y != 0u)
     return i;
   uvec2 rp = exact_divmod(i, pair);
-  uint row_pair = deal_rows(rp.x, pass.range_row_pairs, pass.dispatch_ranges);
+  uint row_pair = deal_rows(rp.x, u_pass.range_row_pairs, u_pass.dispatch_ranges);
   uint in_pair = rp.y;
   uint block = in_pair >> 3u;
   uint k = in_pair & 7u;
@@ -35,10 +35,11 @@ uint block_order(FrameParams f, uint i) {
 }
 
 void main() {
+  load_uniforms();
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;
   // Two of RayItem's three words: a camera ray's throughput and depth are raygen_item's
   // constants, which shade substitutes at bounce 0 (store_camera_ray in bindings.glsl).
-  store_camera_ray(i, raygen_item(f, camera, block_order(f, i)));
+  store_camera_ray(i, raygen_item(f, u_camera, block_order(f, i)));
 }

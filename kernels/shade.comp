@@ -7,13 +7,14 @@
 #include "shared/stages.h"
 
 void main() {
+  load_uniforms();
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
-  RayItem r = ray_in_bounce(i, pass.bounce);
+  RayItem r = ray_in_bounce(i, u_pass.bounce);
   HitItem h = hit_in(i);
   uint local = r.pixel - f.tile_offset;
-  bool want_aov = (f.flags & RAIO_FLAG_WRITE_AOV) != 0u && pass.writes_aov != 0u && f.sample_index == 0u &&
+  bool want_aov = (f.flags & RAIO_FLAG_WRITE_AOV) != 0u && u_pass.writes_aov != 0u && f.sample_index == 0u &&
                   r.depth == 0u;
   if (h.prim == RAIO_NO_HIT) {
     if (want_aov) store_aov(local, aov_miss());
@@ -34,7 +35,7 @@ void main() {
   if (SPEC_HAS_OUTPUT_QUEUE) {
     RayItem next;
     if (reflection_item(f, r, s, next)) {
-      uint slot = atomicAdd(counters[RAIO_COUNTER_QUEUE + pass.bounce + 1u], 1u);
+      uint slot = atomicAdd(counters[RAIO_COUNTER_QUEUE + u_pass.bounce + 1u], 1u);
       store_ray_out(slot, next);
     }
   }

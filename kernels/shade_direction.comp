@@ -5,10 +5,11 @@
 #include "shared/stages.h"
 
 void main() {
+  load_uniforms();
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
-  RayItem r = ray_in_bounce(i, pass.bounce);
+  RayItem r = ray_in_bounce(i, u_pass.bounce);
   uint local = r.pixel - f.tile_offset;
   vec4 px = film_in(local);
   film[local] = vec4(px.rgb + direction_color(r), px.w);
