@@ -116,8 +116,7 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   bvec3 neg = lessThan(inv, vec3(0.0));
   BvhNode root = RAIO_NODE(0u);
   if (lane_box(org, inv, neg, root.bmin, root.bmax, hit.t * RAIO_T_MARGIN) < 0.0) return hit;
-  lane_stack_tnear[0] = -1.0;
-  lane_stack_ref[0] = 0u;
+  lane_stack_tnear[0] = -1.0;  // the sentinel; its reference is never used (lane_pop returns false)
   int sp = 0;
   uint ref = root.child_or_first;
   uint count = root.count;
