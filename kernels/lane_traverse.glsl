@@ -16,12 +16,6 @@
 // (A packet variant that walks one node sequence per subgroup was measured: slower, since
 // lavapipe's votes are per-lane loops and a texel fetch costs the same at one address.)
 
-// The box test is intersect_box_signs (shared/box_intersect.h): intersect_box's answer
-// without float min/max, which lavapipe makes three instructions each.
-float lane_box(vec3 org, vec3 inv, bvec3 neg, vec3 bmin, vec3 bmax, float tmax) {
-  return intersect_box_signs(org, inv, neg, bmin, bmax, tmax);
-}
-
 // The shared intersect_one with safe_inverse(dir) passed in: the same values, three
 // divisions fewer per test.
 bool lane_intersect_one(Triangle tri, WatertightRay wr, vec3 org, vec3 dir, vec3 inv, bvec3 neg, float tmax,
@@ -30,7 +24,7 @@ bool lane_intersect_one(Triangle tri, WatertightRay wr, vec3 org, vec3 dir, vec3
                 : intersect_watertight(wr, org, tri.v0, tri.v1, tri.v2, tmax, tuv);
   vec3 lo = min(min(tri.v0, tri.v1), tri.v2);
   vec3 hi = max(max(tri.v0, tri.v1), tri.v2);
-  return hit && lane_box(org, inv, neg, lo, hi, tuv.x * RAIO_T_MARGIN) >= 0.0;
+  return hit && intersect_box_signs(org, inv, neg, lo, hi, tuv.x * RAIO_T_MARGIN) >= 0.0;
 }
 
 // The stack, one entry per level at most (the builder bounds depth by 60). An entry is a node
@@ -45,8 +39,8 @@ float lane_stack_tnear[RAIO_BVH_STACK];
 bool lane_descend(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, bvec3 neg, float bound) {
   BvhNode l = RAIO_NODE(ref);
   BvhNode r = RAIO_NODE(ref + 1u);
-  float tl = lane_box(org, inv, neg, l.bmin, l.bmax, bound);
-  float tr = lane_box(org, inv, neg, r.bmin, r.bmax, bound);
+  float tl = intersect_box_signs(org, inv, neg, l.bmin, l.bmax, bound);
+  float tr = intersect_box_signs(org, inv, neg, r.bmin, r.bmax, bound);
   bool near_l = tl >= 0.0 && (tr < 0.0 || tl <= tr);
   // Written whether or not both children are hit (the slot above the top is free): a store
   // under the loop's mask alone, not also under the data-dependent "both hit" mask, whose
@@ -85,8 +79,8 @@ bool lane_pop(inout int sp, inout uint ref, inout uint count, float bound) {
 bool lane_descend_any(inout int sp, inout uint ref, inout uint count, vec3 org, vec3 inv, bvec3 neg, float bound) {
   BvhNode l = RAIO_NODE(ref);
   BvhNode r = RAIO_NODE(ref + 1u);
-  float tl = lane_box(org, inv, neg, l.bmin, l.bmax, bound);
-  float tr = lane_box(org, inv, neg, r.bmin, r.bmax, bound);
+  float tl = intersect_box_signs(org, inv, neg, l.bmin, l.bmax, bound);
+  float tr = intersect_box_signs(org, inv, neg, r.bmin, r.bmax, bound);
   bool take_l = tl >= 0.0 && (tr < 0.0 || tl > tr);
   lane_stack_ref[sp] = take_l ? (r.child_or_first << 8u) | r.count : (l.child_or_first << 8u) | l.count;  // as in lane_descend
   sp += (tl >= 0.0 && tr >= 0.0) ? 1 : 0;
@@ -115,7 +109,7 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   vec3 inv = safe_inverse(dir);
   bvec3 neg = lessThan(inv, vec3(0.0));
   BvhNode root = RAIO_NODE(0u);
-  if (lane_box(org, inv, neg, root.bmin, root.bmax, hit.t * RAIO_T_MARGIN) < 0.0) return hit;
+  if (intersect_box_signs(org, inv, neg, root.bmin, root.bmax, hit.t * RAIO_T_MARGIN) < 0.0) return hit;
   lane_stack_tnear[0] = -1.0;  // the sentinel; its reference is never used (lane_pop returns false)
   int sp = 0;
   uint ref = root.child_or_first;
@@ -157,7 +151,7 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
   bvec3 neg = lessThan(inv, vec3(0.0));
   float bound = tmax * RAIO_T_MARGIN;
   BvhNode root = RAIO_NODE(0u);
-  if (lane_box(org, inv, neg, root.bmin, root.bmax, bound) < 0.0) return false;
+  if (intersect_box_signs(org, inv, neg, root.bmin, root.bmax, bound) < 0.0) return false;
   int sp = 0;
   uint ref = root.child_or_first;
   uint count = root.count;

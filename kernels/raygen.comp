@@ -4,23 +4,24 @@
 #include "bindings.glsl"
 #include "shared/stages.h"
 
+// Slot row pair s -> row pair of the tile. lavapipe hands each of its T threads one contiguous
+// T-th of a dispatch's workgroups; in row order a thread would get one band of the tile (the
+// sky, say) and another the costly band, and the first to finish would idle. So the first
+// T * (R / T) row pairs (R / T is PassParams.range_row_pairs) are dealt round-robin: the
+// k-th T-th of the slots holds rows k, k + T, k + 2T, ..., every band of the tile. A
+// bijection of [0, R): the R % T last rows stay. The passes after raygen consume the queue in
+// slot order, so they are balanced too.
+uint deal_rows(uint s, uint per, uint ranges) {
+  uvec2 kj = exact_divmod(s, max(per, 1u));
+  return (s < per * ranges) ? kj.y * ranges + kj.x : s;
+}
+
 // Queue slot -> tile pixel. lavapipe runs 8 consecutive slots as one SIMD group and a
 // traversal step costs what its slowest lane needs, so the 8 rays of a group should be
 // neighbours: slots go to 4x2 pixel blocks when the tile is whole pairs of rows of a width
 // divisible by 4, else in pixel order. Only the order changes: every pixel still gets its
 // one ray, with the values raygen_item gives it, and its film and AOV entries are addressed
 // by the ray's pixel.
-// Slot row pair s -> row pair of the tile. lavapipe hands each of its T threads one contiguous
-// T-th of a dispatch's workgroups; in row order a thread would get one band of the tile (the
-// sky, say) and another the costly band, and the first to finish would idle. So the first
-// T * (R / T) row pairs (R / T is PassParams.range_row_pairs) are dealt round-robin: the k-th T-th of the slots holds rows k, k + T,
-// k + 2T, ..., every band of the tile. A bijection of [0, R): the R % T last rows stay. The
-// passes after raygen consume the queue in slot order, so they are balanced too.
-uint deal_rows(uint s, uint per, uint ranges) {
-  uvec2 kj = exact_divmod(s, max(per, 1u));
-  return (s < per * ranges) ? kj.y * ranges + kj.x : s;
-}
-
 uint block_order(FrameParams f, uint i) {
   uint pair = 2u * f.width;
   // exact_divmod rather than / and %: lavapipe scalarizes an integer division into eight.

@@ -10,6 +10,7 @@
 
 #include "engine/error.h"
 #include "engine/image_io.h"
+#include "engine/vulkan/barriers.h"
 #include "engine/vulkan/vk_check.h"
 
 namespace raio::view {
@@ -213,14 +214,7 @@ void Presenter::record(std::uint32_t index, bool readback) {
     image_barrier(slot_->cmd(), image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, access, VK_ACCESS_TRANSFER_READ_BIT,
                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
     vkCmdCopyImageToBuffer(slot_->cmd(), image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
-    VkBufferMemoryBarrier host{};
-    host.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
-    host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    host.buffer = readback_.get();
-    host.size = VK_WHOLE_SIZE;
+    VkBufferMemoryBarrier host = vk::buffer_barrier(readback_.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT);
     vkCmdPipelineBarrier(slot_->cmd(), VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &host, 0,
                          nullptr);
     layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "barriers.h"
 #include "engine/error.h"
 #include "pipelines.h"
 #include "shared/bindings.h"
@@ -15,19 +16,6 @@ namespace {
 // passes read are rewritten by the next bounce's bookkeeping kernel.
 constexpr VkPipelineStageFlags kStages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT;
 constexpr VkAccessFlags kShaderRW = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-
-VkBufferMemoryBarrier buffer_barrier(VkBuffer b, VkAccessFlags src, VkAccessFlags dst) {
-  VkBufferMemoryBarrier bb{};
-  bb.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
-  bb.srcAccessMask = src;
-  bb.dstAccessMask = dst;
-  bb.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  bb.buffer = b;
-  bb.offset = 0;
-  bb.size = VK_WHOLE_SIZE;
-  return bb;
-}
 
 bool contains(const std::vector<BufferId>& v, BufferId b) { return std::find(v.begin(), v.end(), b) != v.end(); }
 

@@ -67,7 +67,11 @@ struct TileBuffers {
 class VulkanBackend final : public Backend {
  public:
   explicit VulkanBackend(const VulkanOptions& o)
-      : ctx_(o.device, o.validation), pipelines_(ctx_), stamps_(ctx_), slot_(ctx_, false) {
+      : ctx_(o.device, o.validation),
+        pipelines_(ctx_),
+        stamps_(ctx_),
+        slot_(ctx_, false),
+        dispatch_ranges_(dispatch_ranges(ctx_.info())) {
     VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
                                      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
                                      {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 0}};
@@ -182,7 +186,7 @@ class VulkanBackend final : public Backend {
     rt.counters = counters_.get();
     rt.dispatch = dispatch_.get();
     rt.spec_flags = spec_flags(rg, fp);
-    rt.dispatch_ranges = dispatch_ranges(ctx_.info());
+    rt.dispatch_ranges = dispatch_ranges_;
     rt.physical = physical_buffers(rg);
 
     std::vector<PassTime> sums(g.pass_count());
@@ -358,6 +362,7 @@ class VulkanBackend final : public Backend {
   Pipelines pipelines_;
   TimestampPool stamps_;
   CommandSlot slot_;
+  std::uint32_t dispatch_ranges_;  // of the device, fixed for the process (dispatch_ranges)
   VkDescriptorPool dpool_ = VK_NULL_HANDLE;
   VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   Buffer dummy_, camera_, counters_, dispatch_;
