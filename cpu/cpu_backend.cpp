@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include "cpu/cpu_intersect.h"
+#include "engine/pixel_rect.h"
 #include "shared/stages.h"
 
 namespace raio::cpu {
@@ -32,6 +33,12 @@ struct BatchBuffers {
   }
 };
 
+// The film a pass adds to: the host film of the frame's region, indexed by film index.
+struct Target {
+  glm::vec4* film = nullptr;
+  gpu::AovItem* aov = nullptr;
+};
+
 struct PassAccum {
   std::int64_t ns = 0;
   std::uint64_t items = 0;
@@ -48,7 +55,17 @@ class CpuBackend final : public Backend {
   std::string device() const override {
     return cpu_description() + ", " + std::to_string(threads_) + (threads_ == 1 ? " thread" : " threads");
   }
-  std::size_t max_tile_pixels(std::uint32_t) const override { return std::size_t(1) << 22; }
+  // Nothing is allocated per tile (batches are the unit of work and of memory), so a tile may
+  // be any rectangle; below one batch per thread some threads would have nothing to do.
+  TileLimits tile_limits(std::uint32_t) const override {
+    TileLimits t;
+    t.max_pixels = std::size_t(1) << 28;
+    t.min_pixels = batch_ * std::size_t(threads_);
+    t.preferred_pixels = 8 * t.min_pixels;
+    t.max_film_pixels = std::size_t(1) << 28;
+    return t;
+  }
+  bool film_in_host_memory() const override { return true; }
 
   void load_scene(const PreparedScene& scene) override {
     scene_ = scene;
@@ -60,42 +77,57 @@ class CpuBackend final : public Backend {
     accel_ = build_cpu_accel(scene_);
   }
 
-  void render_tile(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples,
-                   const gpu::Camera& camera, TileTarget target, std::vector<PassTime>& timings) override {
+  // The CPU's memory is the host's: its film is the host film, so resolve and upload copy nothing.
+  void begin_frame(const FrameSetup& setup) override {
+    setup_ = setup;
+    target_.film = setup.host->sums.data();
+    target_.aov = setup.host->aov.empty() ? nullptr : setup.host->aov.data();
+  }
+  void resolve(std::span<const PixelRect>) override {}
+  void upload(std::span<const PixelRect>) override {}
+  Transfers transfers() const override { return {}; }
+
+  void render_tiles(std::span<const PixelRect> tiles, std::uint32_t first_sample, std::uint32_t samples,
+                    std::vector<PassTime>& timings, const std::function<void(std::uint64_t)>& on_work) override {
+    const RenderGraph& rg = *setup_.graph;
     const FrameGraph& g = rg.graph;
-    const std::size_t n = fp.tile_pixels;
-    const std::size_t batches = (n + batch_ - 1) / batch_;
-    const std::size_t lights = fp.light_count;
-    tbb::enumerable_thread_specific<BatchBuffers> buffers;
+    const std::size_t lights = setup_.fp.light_count;
+    // Every batch of every tile, in one parallel loop: (tile, first tile-local pixel).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> work;
+    for (std::uint32_t t = 0; t < tiles.size(); ++t)
+      for (std::size_t first = 0; first < tiles[t].pixels(); first += batch_) work.emplace_back(t, std::uint32_t(first));
     tbb::enumerable_thread_specific<std::vector<PassAccum>> accums(std::vector<PassAccum>(g.pass_count()));
 
     const auto w0 = Clock::now();
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batches, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        BatchBuffers& buf = buffers.local();
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, work.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        BatchBuffers& buf = buffers_.local();
         std::vector<PassAccum>& acc = accums.local();
         if (buf.hits.size() < batch_ || buf.shadows.size() < batch_ * std::max<std::size_t>(lights, 1))
           buf.reserve(batch_, lights);
         for (std::size_t b = r.begin(); b != r.end(); ++b) {
-          const std::size_t first = b * batch_;
-          const std::size_t count = std::min(batch_, n - first);
+          const PixelRect& tile = tiles[work[b].first];
+          const std::size_t first = work[b].second;
+          const std::size_t count = std::min(batch_, tile.pixels() - first);
+          gpu::FrameParams fp = setup_.fp;
+          set_tile(fp, setup_.host->region, tile);
           for (std::uint32_t s = 0; s < samples; ++s) {
-            gpu::FrameParams sfp = fp;
-            sfp.sample_index = fp.sample_index + s;
+            fp.sample_index = first_sample + s;
             for (PassId pid : g.order()) {
               const auto t0 = Clock::now();
-              const std::uint64_t items = run_pass(rg, pid, sfp, camera, target, buf, first, count);
+              const std::uint64_t items = run_pass(rg, pid, fp, setup_.camera, target_, buf, first, count);
               acc[pid].ns += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
               acc[pid].items += items;
             }
           }
+          if (on_work) on_work(std::uint64_t(count) * samples);
         }
       });
     });
     const double wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - w0).count();
 
     // Passes interleave inside every batch, so a pass has no wall time of its own: give each
-    // its share of the tile's wall time in proportion to the thread time it used.
+    // its share of the call's wall time in proportion to the thread time it used.
     std::vector<PassAccum> total(g.pass_count());
     std::int64_t all_ns = 0;
     for (const auto& a : accums)
@@ -120,17 +152,18 @@ class CpuBackend final : public Backend {
   static int queue_of(const RenderGraph& rg, BufferId b) { return b == rg.rays[1] ? 1 : 0; }
 
   std::uint64_t run_pass(const RenderGraph& rg, PassId pid, const gpu::FrameParams& fp, const gpu::Camera& cam,
-                         TileTarget target, BatchBuffers& buf, std::size_t first, std::size_t count) const {
+                         Target target, BatchBuffers& buf, std::size_t first, std::size_t count) const {
     const PassDecl& p = rg.graph.pass(pid);
     const gpu::SceneView& scene = view_;
-    glm::vec4* film = target.film;
-    auto local = [&](std::uint32_t pixel) { return std::size_t(pixel - fp.tile_offset); };
+    glm::vec4* film = target.film;  // indexed by RayItem.pixel, the film index
     switch (p.kernel) {
       case Kernel::fill_x:
       case Kernel::fill_y: {
         const bool by_x = p.kernel == Kernel::fill_x;
-        for (std::size_t i = first; i < first + count; ++i)
-          film[i] += glm::vec4(gpu::fill_color(fp, std::uint32_t(i), by_x), 0.0f);
+        for (std::size_t i = first; i < first + count; ++i) {
+          const gpu::uvec3 px = gpu::tile_pixel(fp, std::uint32_t(i));
+          film[px.z] += glm::vec4(gpu::fill_color(fp, px.x, px.y, by_x), 0.0f);
+        }
         return count;
       }
       case Kernel::raygen: {
@@ -143,7 +176,7 @@ class CpuBackend final : public Backend {
         const int q = queue_of(rg, p.items_from);
         for (std::size_t i = 0; i < buf.count[q]; ++i) {
           const gpu::RayItem& r = buf.rays[q][i];
-          film[local(r.pixel)] += glm::vec4(gpu::direction_color(r), 0.0f);
+          film[r.pixel] += glm::vec4(gpu::direction_color(r), 0.0f);
         }
         return buf.count[q];
       }
@@ -160,7 +193,7 @@ class CpuBackend final : public Backend {
         // Lights in index order per ray: the same order of additions as the Vulkan kernel.
         for (std::size_t k = 0; k < slots; ++k) {
           const gpu::ShadowItem& sh = buf.shadows[k];
-          if (sh.tmax > 0.0f && !buf.occluded[k]) film[local(sh.pixel)] += glm::vec4(sh.radiance, 0.0f);
+          if (sh.tmax > 0.0f && !buf.occluded[k]) film[sh.pixel] += glm::vec4(sh.radiance, 0.0f);
         }
         return tested;
       }
@@ -168,7 +201,7 @@ class CpuBackend final : public Backend {
     return 0;
   }
 
-  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, TileTarget target,
+  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, Target target,
                       BatchBuffers& buf) const {
     const gpu::SceneView& scene = view_;
     const int q = queue_of(rg, p.items_from);
@@ -183,7 +216,7 @@ class CpuBackend final : public Backend {
     for (std::size_t i = 0; i < n; ++i) {
       const gpu::RayItem& ray = buf.rays[q][i];
       const gpu::HitItem& hit = buf.hits[i];
-      const std::size_t px = std::size_t(ray.pixel - fp.tile_offset);
+      const std::size_t px = ray.pixel;
       if (hit.prim == gpu::RAIO_NO_HIT) {
         if (aov && ray.depth == 0) target.aov[px] = gpu::aov_miss();
         for (std::uint32_t l = 0; l < lights; ++l) {
@@ -210,6 +243,9 @@ class CpuBackend final : public Backend {
   int threads_;
   std::size_t batch_;
   tbb::task_arena arena_;
+  tbb::enumerable_thread_specific<BatchBuffers> buffers_;  // kept: a batch's queues are ~250 KiB
+  FrameSetup setup_;
+  Target target_;
   PreparedScene scene_;
   gpu::SceneView view_{};
   CpuAccel accel_;

@@ -13,7 +13,8 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
   rg.options = o;
   FrameGraph& g = rg.graph;
   const std::size_t n = o.tile_pixels;
-  rg.film = g.add_buffer({"film", sizeof(glm::vec4), n, Lifetime::persistent, false});
+  const std::size_t film = o.film_pixels ? o.film_pixels : n;
+  rg.film = g.add_buffer({"film", sizeof(glm::vec4), film, Lifetime::persistent, false});
 
   if (o.kind == FrameKind::fill_x || o.kind == FrameKind::fill_y) {
     bool x = o.kind == FrameKind::fill_x;
@@ -37,7 +38,7 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
   rg.materials = g.add_buffer({"materials", sizeof(gpu::Material), o.materials, Lifetime::persistent, false});
   if (o.light_count > 0)
     rg.lights = g.add_buffer({"lights", sizeof(gpu::Light), o.light_count, Lifetime::persistent, false});
-  if (o.aov) rg.aov = g.add_buffer({"aov", sizeof(gpu::AovItem), n, Lifetime::persistent, false});
+  if (o.aov) rg.aov = g.add_buffer({"aov", sizeof(gpu::AovItem), film, Lifetime::persistent, false});
   if (o.bounces > 0) rg.rays[1] = g.add_buffer({"rays.b", sizeof(gpu::RayItem), n, Lifetime::transient, true});
   rg.hits = g.add_buffer({"hits", sizeof(gpu::HitItem), n, Lifetime::transient, false});
   if (o.light_count > 0)

@@ -18,7 +18,8 @@ enum class FrameKind {
 
 struct FramePlanOptions {
   FrameKind kind = FrameKind::render;
-  std::size_t tile_pixels = 0;
+  std::size_t tile_pixels = 0;  // the largest tile a device runs: capacity of the wavefront queues
+  std::size_t film_pixels = 0;  // pixels of the frame's region: film and AOV (0: tile_pixels)
   std::uint32_t light_count = 0;
   std::uint32_t bounces = 0;  // mirror bounces after the camera ray; 0 when nothing reflects
   bool aov = false;
@@ -38,8 +39,8 @@ struct RenderGraph {
   BufferId normals = kNoBuffer;
   BufferId materials = kNoBuffer;
   BufferId lights = kNoBuffer;
-  BufferId film = kNoBuffer;  // vec4 per tile pixel: radiance summed over samples
-  BufferId aov = kNoBuffer;   // AovItem per tile pixel
+  BufferId film = kNoBuffer;  // vec4 per region pixel: radiance summed over samples
+  BufferId aov = kNoBuffer;   // AovItem per region pixel
   BufferId rays[2] = {kNoBuffer, kNoBuffer};  // ping-pong ray queues (counted)
   BufferId hits = kNoBuffer;
   BufferId shadows = kNoBuffer;  // light_count slots per ray

@@ -17,6 +17,9 @@ void validate(const RenderSettings& s) {
     throw Error("--width x --height", "more than 2^28 pixels");
   if (s.spp == 0 || s.spp > kMaxSpp)
     throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
+  if (!s.region.empty() && (std::uint64_t(s.region.x) + s.region.w > s.width || std::uint64_t(s.region.y) + s.region.h > s.height))
+    throw Error("region", s.region.text() + " lies outside the " + std::to_string(s.width) + "x" +
+                              std::to_string(s.height) + " image");
   if (s.depth > kMaxDepth)
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
 }

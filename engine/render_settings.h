@@ -5,6 +5,7 @@
 #include <string>
 
 #include "frame_plan.h"
+#include "pixel_rect.h"
 #include "prepared_scene.h"
 
 namespace raio {
@@ -21,7 +22,10 @@ struct RenderSettings {
   FrameKind kind = FrameKind::render;
   bool aov = false;
   glm::vec3 ambient{0.0f};        // the paper's ambient light; 0 by default
-  std::size_t max_tile_pixels = 0;  // 0: the backend's limit, capped at 1 Mi pixels
+  // The pixels to render, with the whole image's camera and per-pixel samples; empty: all.
+  PixelRect region;
+  // Tests: caps every device's tiles (0: the scheduler's rule alone).
+  std::size_t max_tile_pixels = 0;
 };
 
 // Throws raio::Error naming the offending setting (where = "--width" etc).

@@ -16,6 +16,10 @@ vec3 raio_cross(vec3 x, vec3 y) {
   return vec3(x.y * y.z - y.y * x.z, x.z * y.x - y.z * x.x, x.x * y.y - y.x * x.y);
 }
 #define cross(a, b) raio_cross(a, b)
+// GLM's reflect, operation for operation: the built-in is an extended instruction that
+// NoContraction cannot mark, and lavapipe lowers it to a fused multiply-add.
+vec3 raio_reflect(vec3 i, vec3 n) { return i - n * dot(n, i) * 2.0; }
+#define reflect(i, n) raio_reflect(i, n)
 #define inversesqrt(x) (1.0 / sqrt(x))
 #define normalize(v) ((v) * (1.0 / sqrt(dot((v), (v)))))
 

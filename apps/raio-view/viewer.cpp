@@ -78,7 +78,7 @@ void Viewer::rebuild_job() {
   job_ = make_render_job(scene_, live_);  // throws on a bad --camera index, as raio render does
   job_.camera = make_camera(camera_.desc(), live_.width, live_.height);
   ++generation_;
-  if (!current_.empty() && backends_.count(current_)) restart();
+  if (scheduler_) restart();
 }
 
 Backend& Viewer::backend() { return *backends_.at(current_); }
@@ -94,6 +94,7 @@ void Viewer::use_backend(const std::string& name) {
     if (!backends_.count(key)) backends_[key] = std::move(c.backend);
   }
   current_ = key;
+  scheduler_ = std::make_unique<TileScheduler>(std::vector<Backend*>{backends_.at(key).get()});
   restart();
 }
 
@@ -103,7 +104,7 @@ void Viewer::restart() {
     b.load_scene(job_.prepared);
     loaded_[current_] = generation_;
   }
-  progressive_.restart(job_, b);
+  progressive_.restart(job_, *scheduler_);
 }
 
 void Viewer::act(Action a) {
@@ -239,7 +240,7 @@ void Viewer::run() {
     if (window_.should_close()) break;
 
     const bool rendering = !progressive_.converged();
-    if (rendering) last = progressive_.step(job_, backend());
+    if (rendering) last = progressive_.step(job_, *scheduler_);
     // Idle: re-present now and then so an exposed window never shows stale content for long.
     if (rendering || presented_samples != progressive_.samples() || scripted || ms_since(last_present) > 250.0) {
       const bool final_frame = scripted && frames + 1 == o_.frames;

@@ -12,6 +12,7 @@
 #include "camera_controller.h"
 #include "config.h"
 #include "engine/renderer.h"
+#include "engine/tile_scheduler.h"
 #include "presenter.h"
 #include "progressive.h"
 #include "window.h"
@@ -59,6 +60,7 @@ class Viewer {
   CameraController camera_;
   Progressive progressive_;
   std::map<std::string, std::unique_ptr<Backend>> backends_;
+  std::unique_ptr<TileScheduler> scheduler_;  // over the devices in use
   std::map<std::string, std::uint64_t> loaded_;  // backend -> job generation it holds
   std::uint64_t generation_ = 0;
   std::string current_;

@@ -68,11 +68,6 @@ void run(const RenderOptions& o) {
     std::fprintf(stderr, "raio: warning: %s: dropped %zu zero-area and %zu non-finite triangles\n",
                  scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
   RenderJob job = make_render_job(scene, s);
-  if (!o.print_graph.empty()) {
-    const std::size_t tile = std::min<std::size_t>(std::size_t(s.width) * s.height, 1u << 20);
-    RenderGraph g = graph_for(job, tile);
-    std::cout << (o.print_graph == "dot" ? g.graph.to_graphviz() : g.graph.to_text());
-  }
 
   BackendChoice choice = choose_backend(o.backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
@@ -81,8 +76,23 @@ void run(const RenderOptions& o) {
   if (!o.quiet && !choice.reason.empty())
     std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
   choice.backend->load_scene(job.prepared);
+  TileScheduler devices({choice.backend.get()});
   Progress progress("rendering", !o.quiet);
-  RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); });
+  FrameCallbacks cb;
+  cb.progress = [&](double f) { progress.update(f); };
+  bool printed = false;
+  cb.started = [&](const TileScheduler& d) {
+    // The graphs the devices run, as they were built for the frame (once, not per band).
+    if (o.print_graph.empty() || printed) return;
+    printed = true;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.failed(i)) continue;
+      if (d.size() > 1) std::cout << "device " << d.device(i).id() << ": ";
+      std::cout << (o.print_graph == "dot" ? d.graph(i).graph.to_graphviz() : d.graph(i).graph.to_text());
+    }
+    std::cout.flush();
+  };
+  RenderResult result = render_frame(job, devices, cb);
   progress.finish();
   if (o.backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");

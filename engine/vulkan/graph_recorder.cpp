@@ -80,7 +80,7 @@ struct Push {
   gpu::FrameParams fp;
   gpu::PassParams pass;
 };
-static_assert(sizeof(Push) == 80);
+static_assert(sizeof(Push) == 96);
 
 }  // namespace
 
@@ -95,6 +95,7 @@ RecordedTile record_graph(const RecordTarget& t, const RenderGraph& rg, const gp
   RecordedTile out;
   out.stamp_count = stamps_needed(rg, samples);
   const std::uint32_t groups = (fp.tile_pixels + gpu::RAIO_WORKGROUP_SIZE - 1) / gpu::RAIO_WORKGROUP_SIZE;
+  const std::uint32_t tile_width = fp.tile_width ? fp.tile_width : fp.width;
 
   t.stamps->reset(cmd, out.stamp_count);
   // Queue counts and the tile's totals start at zero.
@@ -125,7 +126,7 @@ RecordedTile record_graph(const RecordTarget& t, const RenderGraph& rg, const gp
         bound_set = par;
       }
       push.pass = {p.bounce, contains(p.writes, rg.aov) ? 1u : 0u, t.dispatch_ranges,
-                   fp.tile_pixels / (2 * fp.width) / std::max<std::uint32_t>(t.dispatch_ranges, 1)};
+                   fp.tile_pixels / (2 * tile_width) / std::max<std::uint32_t>(t.dispatch_ranges, 1)};
 
       if (consumes_queue(p.kernel) && !prepared[p.bounce]) {
         // Turn this bounce's device count into dispatch arguments, empty the next queue.

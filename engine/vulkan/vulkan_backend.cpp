@@ -11,6 +11,7 @@
 #include "buffer.h"
 #include "command_slot.h"
 #include "context.h"
+#include "device_film.h"
 #include "engine/error.h"
 #include "graph_recorder.h"
 #include "pipelines.h"
@@ -44,11 +45,15 @@ constexpr VkBufferUsageFlags kTexels = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
 // Written by one pass, read by a later one through a texel view.
 constexpr VkBufferUsageFlags kWavefront = kStorage | kTexels;
 constexpr std::size_t kTexelBytes = 16;
-// Per tile pixel, every wavefront buffer: film, AOV, two ray queues, hits (+ shadows per light).
-constexpr std::size_t kPixelBytes = sizeof(glm::vec4) + sizeof(gpu::AovItem) + 2 * sizeof(gpu::RayItem) + sizeof(gpu::HitItem);
+// Per tile pixel, every wavefront queue: two ray queues, hits (+ shadows per light).
+constexpr std::size_t kPixelBytes = 2 * sizeof(gpu::RayItem) + sizeof(gpu::HitItem);
+// Per region pixel: the film and its AOVs.
+constexpr std::size_t kFilmPixelBytes = sizeof(glm::vec4) + sizeof(gpu::AovItem);
 // Samples per submit: bounds the timestamp pool and keeps 32-bit device totals from wrapping.
 constexpr std::uint32_t kMaxSamplesPerSubmit = 64;
 constexpr std::size_t kPreferredTilePixels = std::size_t(1) << 17;
+// Below this a tile's fixed costs (a submit, a fence, ~6 dispatches) outweigh its work.
+constexpr std::size_t kMinTilePixels = std::size_t(1) << 12;
 
 struct SceneBuffers {
   Buffer triangles, nodes, normals, materials, lights;
@@ -57,9 +62,10 @@ struct SceneBuffers {
   bool has_normals = false;
 };
 
+// The wavefront queues of one tile: sized by the graph's capacity, reused by every tile.
 struct TileBuffers {
-  Buffer film, aov, rays[2], hits, shadows;
-  TexelView film_texels, ray_texels[2], hit_texels, shadow_texels;
+  Buffer rays[2], hits, shadows;
+  TexelView ray_texels[2], hit_texels, shadow_texels;
   std::size_t pixels = 0;
   std::uint32_t lights = 0;
 };
@@ -111,7 +117,26 @@ class VulkanBackend final : public Backend {
     return d.name + " (" + d.type + ", " + d.driver + ", Vulkan " + d.api_version + ")";
   }
 
-  std::size_t max_tile_pixels(std::uint32_t light_count) const override {
+  std::string id() const override { return "vulkan:" + std::to_string(ctx_.info().index); }
+
+  TileLimits tile_limits(std::uint32_t light_count) const override {
+    TileLimits t;
+    t.max_pixels = max_tile_pixels(light_count);
+    // Smaller than the limits allow: a 128 Ki-pixel tile's wavefront (~25 MB) is faulted in
+    // once and reused by the frame's other tiles and stays closer in cache (64 Ki-512 Ki
+    // measured in docs/vulkan.md).
+    t.preferred_pixels = std::min(t.max_pixels, kPreferredTilePixels);
+    t.min_pixels = std::min(t.max_pixels, kMinTilePixels);
+    const std::size_t range = ctx_.limits().maxStorageBufferRange;
+    std::size_t film = range / sizeof(gpu::AovItem);  // AOVs are the largest per-pixel record
+    film = std::min<std::size_t>(film, ctx_.limits().maxTexelBufferElements);  // the film's texel view
+    if (ctx_.info().device_local_bytes > 0)
+      film = std::min<std::size_t>(film, ctx_.info().device_local_bytes / 4 / kFilmPixelBytes);
+    t.max_film_pixels = film;
+    return t;
+  }
+
+  std::size_t max_tile_pixels(std::uint32_t light_count) const {
     const std::size_t range = ctx_.limits().maxStorageBufferRange;
     const std::size_t lights = std::max<std::uint32_t>(light_count, 1);
     // The largest per-pixel buffer must fit one descriptor range.
@@ -120,15 +145,12 @@ class VulkanBackend final : public Backend {
     n = std::min<std::size_t>(n, std::size_t(ctx_.limits().maxTexelBufferElements) * kTexelBytes /
                                      std::max(sizeof(gpu::RayItem), lights * sizeof(gpu::ShadowItem)));
     n = std::min<std::size_t>(n, std::size_t(ctx_.limits().maxComputeWorkGroupCount[0]) * gpu::RAIO_WORKGROUP_SIZE);
-    // And all of them together at most half the device-local heap (the scene needs the rest).
+    // And all of them together at most a quarter of the device-local heap (the film and the
+    // scene need the rest).
     const std::size_t per_pixel = kPixelBytes + lights * sizeof(gpu::ShadowItem);
-    if (ctx_.info().device_local_bytes > 0) n = std::min<std::size_t>(n, ctx_.info().device_local_bytes / 2 / per_pixel);
-    // raygen's block order divides slot indices in float: exact below 2^24.
-    n = std::min<std::size_t>(n, std::size_t(1) << 24);
-    // Smaller than the limits allow: a 128 Ki-pixel tile's wavefront (~25 MB) is faulted in
-    // once and reused by the frame's other tiles (an eighth of the first-touch page faults of
-    // a 1 Mi-pixel tile) and stays closer in cache; 64 Ki-512 Ki measured in docs/vulkan.md.
-    n = std::min<std::size_t>(n, kPreferredTilePixels);
+    if (ctx_.info().device_local_bytes > 0) n = std::min<std::size_t>(n, ctx_.info().device_local_bytes / 4 / per_pixel);
+    // raygen's block order divides slot indices in float: exact below 2^21 rows (exact_div.h).
+    n = std::min<std::size_t>(n, std::size_t(1) << 21);
     return n;
   }
 
@@ -162,21 +184,38 @@ class VulkanBackend final : public Backend {
     sets_dirty_ = true;
   }
 
-  void render_tile(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples, const gpu::Camera& camera,
-                   TileTarget target, std::vector<PassTime>& timings) override {
-    const FrameGraph& g = rg.graph;
-    const std::size_t n = fp.tile_pixels;
-    if (n == 0 || samples == 0) return;
-    if (fp.light_count > scene_.light_count || fp.light_count > gpu::RAIO_MAX_LIGHTS)
-      throw Error("vulkan", "frame asks for " + std::to_string(fp.light_count) + " lights, the scene has " +
+  void begin_frame(const FrameSetup& setup) override {
+    const RenderGraph& rg = *setup.graph;
+    const std::size_t capacity = rg.graph.buffer(rg.film).capacity;
+    const std::size_t film_pixels = setup.host->region.pixels();
+    const TileLimits limits = tile_limits(setup.fp.light_count);
+    if (setup.fp.light_count > scene_.light_count || setup.fp.light_count > gpu::RAIO_MAX_LIGHTS)
+      throw Error("vulkan", "frame asks for " + std::to_string(setup.fp.light_count) + " lights, the scene has " +
                                 std::to_string(scene_.light_count));
-    if (n > max_tile_pixels(fp.light_count))
-      throw Error("vulkan", "tile of " + std::to_string(n) + " pixels exceeds the device limit of " +
-                                std::to_string(max_tile_pixels(fp.light_count)));
-    ensure_tile(n, fp.light_count);
-    std::memcpy(camera_.mapped(), &camera, sizeof camera);
-    std::memcpy(tile_.film.mapped(), target.film, n * sizeof(glm::vec4));
+    if (film_pixels > limits.max_film_pixels || capacity < film_pixels)
+      throw Error("vulkan", "a frame region of " + std::to_string(film_pixels) + " pixels exceeds this device's film limit of " +
+                                std::to_string(limits.max_film_pixels));
+    const std::size_t tile = tile_capacity(rg);
+    if (tile > limits.max_pixels)
+      throw Error("vulkan", "tiles of " + std::to_string(tile) + " pixels exceed the device limit of " +
+                                std::to_string(limits.max_pixels));
+    setup_ = setup;
+    ensure_tile(tile, setup.fp.light_count);
+    if (film_.ensure(ctx_, film_pixels, rg.aov != kNoBuffer)) sets_dirty_ = true;
+    if (sets_dirty_) {
+      write_sets();
+      sets_dirty_ = false;
+    }
+    std::memcpy(camera_.mapped(), &setup.camera, sizeof setup.camera);
+    transfers_.to_device += sizeof setup.camera;
+    slot_.run(ctx_, [&](VkCommandBuffer cmd) { film_.clear(cmd); });
+  }
 
+  void render_tiles(std::span<const PixelRect> tiles, std::uint32_t first_sample, std::uint32_t samples,
+                    std::vector<PassTime>& timings, const std::function<void(std::uint64_t)>& on_work) override {
+    const RenderGraph& rg = *setup_.graph;
+    const FrameGraph& g = rg.graph;
+    const std::size_t capacity = tile_capacity(rg);
     RecordTarget rt;
     rt.cmd = slot_.cmd();
     rt.pipelines = &pipelines_;
@@ -185,24 +224,30 @@ class VulkanBackend final : public Backend {
     rt.sets[1] = sets_[1];
     rt.counters = counters_.get();
     rt.dispatch = dispatch_.get();
-    rt.spec_flags = spec_flags(rg, fp);
+    rt.spec_flags = spec_flags(rg, setup_.fp);
     rt.dispatch_ranges = dispatch_ranges_;
     rt.physical = physical_buffers(rg);
 
     std::vector<PassTime> sums(g.pass_count());
-    const std::uint64_t slots = std::uint64_t(n) * std::max<std::uint32_t>(fp.light_count, 1);
-    const std::uint32_t chunk =
-        std::max<std::uint32_t>(1, std::min<std::uint64_t>(kMaxSamplesPerSubmit, std::numeric_limits<std::uint32_t>::max() / slots));
-    for (std::uint32_t done = 0; done < samples;) {
-      const std::uint32_t run = std::min(chunk, samples - done);
-      gpu::FrameParams cfp = fp;
-      cfp.sample_index = fp.sample_index + done;
-      submit_chunk(rg, cfp, run, rt, sums);
-      done += run;
+    for (const PixelRect& tile : tiles) {
+      const std::size_t n = tile.pixels();
+      if (n == 0 || samples == 0) continue;
+      if (n > capacity)
+        throw Error("vulkan", "tile of " + std::to_string(n) + " pixels exceeds the graph's capacity of " +
+                                  std::to_string(capacity));
+      gpu::FrameParams fp = setup_.fp;
+      set_tile(fp, setup_.host->region, tile);
+      const std::uint64_t slots = std::uint64_t(n) * std::max<std::uint32_t>(fp.light_count, 1);
+      const std::uint32_t chunk = std::max<std::uint32_t>(
+          1, std::min<std::uint64_t>(kMaxSamplesPerSubmit, std::numeric_limits<std::uint32_t>::max() / slots));
+      for (std::uint32_t done = 0; done < samples;) {
+        const std::uint32_t run = std::min(chunk, samples - done);
+        fp.sample_index = first_sample + done;
+        submit_chunk(rg, fp, run, rt, sums);
+        done += run;
+        if (on_work) on_work(std::uint64_t(n) * run);
+      }
     }
-    std::memcpy(target.film, tile_.film.mapped(), n * sizeof(glm::vec4));
-    if (target.aov && rg.aov != kNoBuffer && fp.sample_index == 0 && (fp.flags & gpu::RAIO_FLAG_WRITE_AOV))
-      std::memcpy(target.aov, tile_.aov.mapped(), n * sizeof(gpu::AovItem));
     for (PassId pid : g.order()) {
       PassTime& pt = sums[pid];
       pt.pass = g.pass(pid).name;
@@ -211,6 +256,17 @@ class VulkanBackend final : public Backend {
       timings.push_back(pt);
     }
   }
+
+  void resolve(std::span<const PixelRect> tiles) override {
+    const bool aov = setup_.graph->aov != kNoBuffer && (setup_.fp.flags & gpu::RAIO_FLAG_WRITE_AOV);
+    transfers_.to_host += film_.to_host(ctx_, slot_, tiles, *setup_.host, aov);
+  }
+
+  void upload(std::span<const PixelRect> tiles) override {
+    transfers_.to_device += film_.to_device(ctx_, slot_, tiles, *setup_.host);
+  }
+
+  Transfers transfers() const override { return transfers_; }
 
  private:
   void submit_chunk(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples, const RecordTarget& rt,
@@ -227,12 +283,13 @@ class VulkanBackend final : public Backend {
     si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
     si.commandBufferCount = 1;
     si.pCommandBuffers = slot_.cmd_ptr();
-    RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, slot_.fence()));
+    ctx_.submit(si, slot_.fence());
     RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, slot_.fence_ptr(), VK_TRUE, std::numeric_limits<std::uint64_t>::max()));
     RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, slot_.fence_ptr()));
 
     // The one readback of the chunk: timestamps and the device's item totals.
     const std::vector<std::uint64_t> ticks = stamps_.read(rec.stamp_count);
+    transfers_.to_host += rec.stamp_count * sizeof(std::uint64_t) + gpu::RAIO_COUNTER_WORDS * sizeof(std::uint32_t);
     for (std::size_t i = 0; i < rec.stamp_pass.size(); ++i) sums[rec.stamp_pass[i]].ms += stamps_.delta_ms(ticks[i], ticks[i + 1]);
     const auto* counters = static_cast<const std::uint32_t*>(counters_.mapped());
     for (PassId pid : rg.graph.order()) {
@@ -257,30 +314,31 @@ class VulkanBackend final : public Backend {
       throw Error("vulkan", std::string("scene ") + what + " take " + std::to_string(bytes) +
                                 " bytes, more than this device allows for one binding (" + std::to_string(limit) + ")");
     Buffer b(ctx_, bytes, usage, Placement::device);
-    upload(ctx_, slot_.pool(), b, data, bytes);
+    vk::upload(ctx_, slot_.pool(), b, data, bytes);
+    transfers_.to_device += bytes;
     return b;
   }
 
+  // Queue capacity of the graph's tiles (its ray queue), the film's being the region's.
+  static std::size_t tile_capacity(const RenderGraph& rg) {
+    return rg.rays[0] != kNoBuffer ? rg.graph.buffer(rg.rays[0]).capacity : rg.graph.buffer(rg.film).capacity;
+  }
+
   void ensure_tile(std::size_t n, std::uint32_t lights) {
-    if (tile_.pixels >= n && tile_.lights >= lights && !sets_dirty_) return;
-    if (tile_.pixels < n || tile_.lights < lights) {
-      vkDeviceWaitIdle(ctx_.device());
-      const std::size_t l = std::max<std::uint32_t>(lights, 1);
-      { TileBuffers old = std::move(tile_); }  // views go before their buffers
-      tile_.film = Buffer(ctx_, n * sizeof(glm::vec4), kWavefront, Placement::host);
-      tile_.aov = Buffer(ctx_, n * sizeof(gpu::AovItem), kStorage, Placement::host);
-      for (auto& r : tile_.rays) r = Buffer(ctx_, n * sizeof(gpu::RayItem), kWavefront, Placement::device);
-      tile_.hits = Buffer(ctx_, n * sizeof(gpu::HitItem), kWavefront, Placement::device);
-      tile_.shadows = Buffer(ctx_, n * l * sizeof(gpu::ShadowItem), kWavefront, Placement::device);
-      tile_.film_texels = TexelView(ctx_, tile_.film);
-      for (int p = 0; p < 2; ++p) tile_.ray_texels[p] = TexelView(ctx_, tile_.rays[p]);
-      tile_.hit_texels = TexelView(ctx_, tile_.hits);
-      tile_.shadow_texels = TexelView(ctx_, tile_.shadows);
-      tile_.pixels = n;
-      tile_.lights = lights;
-    }
-    write_sets();
-    sets_dirty_ = false;
+    if (tile_.pixels >= n && tile_.lights >= lights) return;
+    vkDeviceWaitIdle(ctx_.device());
+    const std::size_t l = std::max<std::uint32_t>(lights, 1);
+    n = std::max<std::size_t>(n, 1);
+    { TileBuffers old = std::move(tile_); }  // views go before their buffers
+    for (auto& r : tile_.rays) r = Buffer(ctx_, n * sizeof(gpu::RayItem), kWavefront, Placement::device);
+    tile_.hits = Buffer(ctx_, n * sizeof(gpu::HitItem), kWavefront, Placement::device);
+    tile_.shadows = Buffer(ctx_, n * l * sizeof(gpu::ShadowItem), kWavefront, Placement::device);
+    for (int p = 0; p < 2; ++p) tile_.ray_texels[p] = TexelView(ctx_, tile_.rays[p]);
+    tile_.hit_texels = TexelView(ctx_, tile_.hits);
+    tile_.shadow_texels = TexelView(ctx_, tile_.shadows);
+    tile_.pixels = n;
+    tile_.lights = lights;
+    sets_dirty_ = true;
   }
 
   void write_sets() {
@@ -295,15 +353,15 @@ class VulkanBackend final : public Backend {
       views[gpu::RAIO_BIND_MATERIALS] = or_dummy_view(scene_.material_texels);
       by_binding[gpu::RAIO_BIND_LIGHTS] = &or_dummy(scene_.lights);
       by_binding[gpu::RAIO_BIND_CAMERA] = &camera_;
-      by_binding[gpu::RAIO_BIND_FILM] = &tile_.film;
-      by_binding[gpu::RAIO_BIND_AOV] = &tile_.aov;
+      by_binding[gpu::RAIO_BIND_FILM] = &film_.film();
+      by_binding[gpu::RAIO_BIND_AOV] = &film_.aov();
       by_binding[gpu::RAIO_BIND_RAYS_IN] = &tile_.rays[p];
       by_binding[gpu::RAIO_BIND_RAYS_OUT] = &tile_.rays[1 - p];
       by_binding[gpu::RAIO_BIND_HITS] = &tile_.hits;
       by_binding[gpu::RAIO_BIND_SHADOWS] = &tile_.shadows;
       by_binding[gpu::RAIO_BIND_COUNTERS] = &counters_;
       by_binding[gpu::RAIO_BIND_DISPATCH] = &dispatch_;
-      views[gpu::RAIO_BIND_FILM_TEXELS] = tile_.film_texels.get();
+      views[gpu::RAIO_BIND_FILM_TEXELS] = film_.film_texels().get();
       views[gpu::RAIO_BIND_RAYS_IN_TEXELS] = tile_.ray_texels[p].get();
       views[gpu::RAIO_BIND_HITS_TEXELS] = tile_.hit_texels.get();
       views[gpu::RAIO_BIND_SHADOWS_TEXELS] = tile_.shadow_texels.get();
@@ -349,8 +407,8 @@ class VulkanBackend final : public Backend {
     set(rg.normals, scene_.normals);
     set(rg.materials, scene_.materials);
     set(rg.lights, scene_.lights);
-    set(rg.film, tile_.film);
-    set(rg.aov, tile_.aov);
+    set(rg.film, film_.film());
+    set(rg.aov, film_.aov());
     set(rg.rays[0], tile_.rays[0]);
     set(rg.rays[1], tile_.rays[1]);
     set(rg.hits, tile_.hits);
@@ -369,6 +427,9 @@ class VulkanBackend final : public Backend {
   TexelView dummy_texels_;
   SceneBuffers scene_;
   TileBuffers tile_;
+  DeviceFilm film_;
+  FrameSetup setup_;
+  Transfers transfers_;
   bool sets_dirty_ = true;
 };
 

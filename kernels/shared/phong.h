@@ -5,6 +5,7 @@
 //   Lo = f E cos(theta_i),   E = I / d^2 for a point light of I candela.
 #ifndef RAIO_PHONG_H
 #define RAIO_PHONG_H
+#include "exact_pow.h"
 #include "layout.h"
 
 RAIO_NAMESPACE_BEGIN
@@ -17,8 +18,8 @@ RAIO_FN vec3 phong_brdf(RAIO_IN(Material) m, vec3 n, vec3 wi, vec3 wo) {
   float c = dot(reflect(-wi, n), wo);
   if (c > 0.0f && (m.specular.x > 0.0f || m.specular.y > 0.0f || m.specular.z > 0.0f)) {
     float s = m.shininess;
-    // The paper skips pow() at shininess 1; pow(c, 1) == c, so the result is the same.
-    f += m.specular * ((s + 2.0f) / (2.0f * RAIO_PI) * pow(c, s));
+    // The paper skips pow() at shininess 1, and so do we: c^1 is c exactly.
+    f += m.specular * ((s + 2.0f) / (2.0f * RAIO_PI) * (s == 1.0f ? c : exact_pow(c, s)));
   }
   return f;
 }
