@@ -11,6 +11,7 @@
 
 #include "cpu/cpu_intersect.h"
 #include "engine/pixel_rect.h"
+#include "shared/bindings.h"
 #include "shared/stages.h"
 
 namespace raio::cpu {
@@ -18,18 +19,34 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Batch-local instances of the graph's transient buffers.
+// Batch-local instances of the graph's transient buffers, made from their declarations: a
+// per-pixel buffer holds a batch's worth, a fixed one (counters) its declared size.
 struct BatchBuffers {
-  std::vector<gpu::RayItem> rays[2];
-  std::size_t count[2] = {0, 0};
-  std::vector<gpu::HitItem> hits;
-  std::vector<gpu::ShadowItem> shadows;
-  std::vector<std::uint8_t> occluded;
-  void reserve(std::size_t n, std::size_t lights) {
-    for (auto& r : rays) r.resize(n);
-    hits.resize(n);
-    shadows.resize(n * std::max<std::size_t>(lights, 1));
-    occluded.resize(shadows.size());
+  std::vector<std::vector<std::uint32_t>> data;  // by BufferId; empty for persistent buffers
+  std::vector<std::uint8_t> occluded;            // occlude's answers, one per shadow slot
+  const RenderGraph* graph = nullptr;
+  void prepare(const RenderGraph& rg, std::size_t batch) {
+    if (graph == &rg && !data.empty()) return;
+    graph = &rg;
+    const FrameGraph& g = rg.graph;
+    data.assign(g.buffer_count(), {});
+    std::size_t shadows = 0;
+    for (BufferId b = 0; b < g.buffer_count(); ++b) {
+      const BufferDecl& d = g.buffer(b);
+      if (d.lifetime != Lifetime::transient) continue;
+      const std::size_t elements = d.per_pixel ? d.per_pixel * batch : d.capacity;
+      data[b].assign((elements * d.element_size + 3) / 4, 0u);
+      if (d.per_pixel) shadows = std::max(shadows, elements);  // the shadow slots are the largest queue
+    }
+    occluded.assign(shadows, 0);
+  }
+  template <class T>
+  T* at(BufferId b) {
+    return b == kNoBuffer ? nullptr : reinterpret_cast<T*>(data[b].data());
+  }
+  void zero(const FrameGraph& g) {
+    for (BufferId b = 0; b < g.buffer_count(); ++b)
+      if (g.buffer(b).zeroed) std::fill(data[b].begin(), data[b].end(), 0u);
   }
 };
 
@@ -80,6 +97,7 @@ class CpuBackend final : public Backend {
   // The CPU's memory is the host's: its film is the host film, so resolve and upload copy nothing.
   void begin_frame(const FrameSetup& setup) override {
     setup_ = setup;
+    for (BatchBuffers& b : buffers_) b.graph = nullptr;  // remade from the new graph's declarations
     target_.film = setup.host->sums.data();
     target_.aov = setup.host->aov.empty() ? nullptr : setup.host->aov.data();
   }
@@ -91,7 +109,6 @@ class CpuBackend final : public Backend {
                     std::vector<PassTime>& timings, const std::function<void(std::uint64_t)>& on_work) override {
     const RenderGraph& rg = *setup_.graph;
     const FrameGraph& g = rg.graph;
-    const std::size_t lights = setup_.fp.light_count;
     // Every batch of every tile, in one parallel loop: (tile, first tile-local pixel).
     std::vector<std::pair<std::uint32_t, std::uint32_t>> work;
     for (std::uint32_t t = 0; t < tiles.size(); ++t)
@@ -103,14 +120,14 @@ class CpuBackend final : public Backend {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, work.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
         BatchBuffers& buf = buffers_.local();
         std::vector<PassAccum>& acc = accums.local();
-        if (buf.hits.size() < batch_ || buf.shadows.size() < batch_ * std::max<std::size_t>(lights, 1))
-          buf.reserve(batch_, lights);
+        buf.prepare(rg, batch_);
         for (std::size_t b = r.begin(); b != r.end(); ++b) {
           const PixelRect& tile = tiles[work[b].first];
           const std::size_t first = work[b].second;
           const std::size_t count = std::min(batch_, tile.pixels() - first);
           gpu::FrameParams fp = setup_.fp;
           set_tile(fp, setup_.host->region, tile);
+          buf.zero(g);
           for (std::uint32_t s = 0; s < samples; ++s) {
             fp.sample_index = first_sample + s;
             for (PassId pid : g.order()) {
@@ -148,14 +165,26 @@ class CpuBackend final : public Backend {
   }
 
  private:
-  // Index of the batch-local ray queue holding graph buffer b.
-  static int queue_of(const RenderGraph& rg, BufferId b) { return b == rg.rays[1] ? 1 : 0; }
+  // The pass's buffer at a binding (kernels/shared/bindings.h), as the graph declares it.
+  static BufferId at(const FrameGraph& g, PassId pid, std::uint32_t binding) {
+    const Use* u = g.use_at(pid, binding);
+    return u ? u->buffer : kNoBuffer;
+  }
+  // Live items of the queue a pass consumes: the batch's pixels for camera rays, else the
+  // count the previous bounce's shade appended (set by queue_args), as on the device.
+  static std::size_t queue_count(const PassDecl& p, const std::uint32_t* counters, std::size_t count) {
+    return (p.bounce == 0 || !counters) ? count : counters[gpu::RAIO_COUNTER_QUEUE + p.bounce];
+  }
 
   std::uint64_t run_pass(const RenderGraph& rg, PassId pid, const gpu::FrameParams& fp, const gpu::Camera& cam,
                          Target target, BatchBuffers& buf, std::size_t first, std::size_t count) const {
-    const PassDecl& p = rg.graph.pass(pid);
+    const FrameGraph& g = rg.graph;
+    const PassDecl& p = g.pass(pid);
     const gpu::SceneView& scene = view_;
     glm::vec4* film = target.film;  // indexed by RayItem.pixel, the film index
+    std::uint32_t* counters = buf.at<std::uint32_t>(at(g, pid, gpu::RAIO_BIND_COUNTERS));
+    gpu::RayItem* rays = buf.at<gpu::RayItem>(at(g, pid, gpu::RAIO_BIND_RAYS_IN));
+    const std::size_t n = queue_count(p, counters, count);
     switch (p.kernel) {
       case Kernel::fill_x:
       case Kernel::fill_y: {
@@ -167,60 +196,63 @@ class CpuBackend final : public Backend {
         return count;
       }
       case Kernel::raygen: {
-        const int q = queue_of(rg, p.writes[0]);
-        for (std::size_t i = 0; i < count; ++i) buf.rays[q][i] = gpu::raygen_item(fp, cam, std::uint32_t(first + i));
-        buf.count[q] = count;
+        for (std::size_t i = 0; i < count; ++i) rays[i] = gpu::raygen_item(fp, cam, std::uint32_t(first + i));
+        return count;
+      }
+      case Kernel::queue_args: {
+        // The device's bookkeeping kernel (kernels/queue_args.comp) over the batch's counters;
+        // the dispatch arguments it also writes mean nothing to a loop.
+        const std::uint32_t b = p.bounce;
+        counters[gpu::RAIO_COUNTER_QUEUE + b] = std::uint32_t(n);
+        counters[gpu::RAIO_COUNTER_RAY_TOTAL + b] += std::uint32_t(n);
+        if (b + 1 < gpu::RAIO_MAX_TRACKED_BOUNCES) counters[gpu::RAIO_COUNTER_QUEUE + b + 1] = 0;
         return count;
       }
       case Kernel::shade_direction: {
-        const int q = queue_of(rg, p.items_from);
-        for (std::size_t i = 0; i < buf.count[q]; ++i) {
-          const gpu::RayItem& r = buf.rays[q][i];
-          film[r.pixel] += glm::vec4(gpu::direction_color(r), 0.0f);
-        }
-        return buf.count[q];
+        for (std::size_t i = 0; i < n; ++i) film[rays[i].pixel] += glm::vec4(gpu::direction_color(rays[i]), 0.0f);
+        return n;
       }
       case Kernel::intersect: {
-        const int q = queue_of(rg, p.items_from);
-        intersect_batch(accel_, scene, fp, buf.rays[q].data(), buf.hits.data(), buf.count[q]);
-        return buf.count[q];
+        intersect_batch(accel_, scene, fp, rays, buf.at<gpu::HitItem>(at(g, pid, gpu::RAIO_BIND_HITS)), n);
+        return n;
       }
-      case Kernel::shade: return shade(rg, p, fp, target, buf);
+      case Kernel::shade: return shade(g, pid, fp, target, buf, rays, n, counters);
       case Kernel::occlude: {
-        const int q = queue_of(rg, p.items_from);
-        const std::size_t slots = buf.count[q] * fp.light_count;
-        const std::size_t tested = occluded_batch(accel_, scene, fp, buf.shadows.data(), buf.occluded.data(), slots);
+        const gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));
+        const std::size_t slots = n * fp.light_count;
+        const std::size_t tested = occluded_batch(accel_, scene, fp, shadows, buf.occluded.data(), slots);
         // Lights in index order per ray: the same order of additions as the Vulkan kernel.
         for (std::size_t k = 0; k < slots; ++k) {
-          const gpu::ShadowItem& sh = buf.shadows[k];
+          const gpu::ShadowItem& sh = shadows[k];
           if (sh.tmax > 0.0f && !buf.occluded[k]) film[sh.pixel] += glm::vec4(sh.radiance, 0.0f);
         }
+        if (counters) counters[gpu::RAIO_COUNTER_SHADOW_TOTAL + p.bounce] += std::uint32_t(tested);
         return tested;
       }
     }
     return 0;
   }
 
-  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, Target target,
-                      BatchBuffers& buf) const {
+  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& fp, Target target, BatchBuffers& buf,
+                      const gpu::RayItem* rays, std::size_t n, std::uint32_t* counters) const {
     const gpu::SceneView& scene = view_;
-    const int q = queue_of(rg, p.items_from);
-    int out = -1;
-    for (BufferId w : p.writes)
-      if (w == rg.rays[0] || w == rg.rays[1]) out = queue_of(rg, w);
-    const bool aov = target.aov && fp.sample_index == 0 && (fp.flags & gpu::RAIO_FLAG_WRITE_AOV) &&
-                     std::find(p.writes.begin(), p.writes.end(), rg.aov) != p.writes.end();
+    const PassDecl& p = g.pass(pid);
+    const gpu::HitItem* hits = buf.at<gpu::HitItem>(at(g, pid, gpu::RAIO_BIND_HITS));
+    gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));
+    gpu::RayItem* out = buf.at<gpu::RayItem>(at(g, pid, gpu::RAIO_BIND_RAYS_OUT));
+    const Use* aov_use = g.use_at(pid, gpu::RAIO_BIND_AOV);
+    const bool aov = target.aov && aov_use && writes(aov_use->access) && fp.sample_index == 0 &&
+                     (fp.flags & gpu::RAIO_FLAG_WRITE_AOV);
     const std::uint32_t lights = fp.light_count;
     std::size_t next = 0;
-    const std::size_t n = buf.count[q];
     for (std::size_t i = 0; i < n; ++i) {
-      const gpu::RayItem& ray = buf.rays[q][i];
-      const gpu::HitItem& hit = buf.hits[i];
+      const gpu::RayItem& ray = rays[i];
+      const gpu::HitItem& hit = hits[i];
       const std::size_t px = ray.pixel;
       if (hit.prim == gpu::RAIO_NO_HIT) {
         if (aov && ray.depth == 0) target.aov[px] = gpu::aov_miss();
         for (std::uint32_t l = 0; l < lights; ++l) {
-          gpu::ShadowItem& sh = buf.shadows[i * lights + l];
+          gpu::ShadowItem& sh = shadows[i * lights + l];
           sh.tmax = 0.0f;
           sh.radiance = glm::vec3(0.0f);
           sh.pixel = ray.pixel;
@@ -229,14 +261,15 @@ class CpuBackend final : public Backend {
       }
       const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
       target.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
-      for (std::uint32_t l = 0; l < lights; ++l) buf.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
+      for (std::uint32_t l = 0; l < lights; ++l) shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
       if (aov && ray.depth == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
-      if (out >= 0) {
+      if (out) {
         gpu::RayItem r2;
-        if (gpu::reflection_item(scene, fp, ray, s, r2)) buf.rays[out][next++] = r2;
+        if (gpu::reflection_item(scene, fp, ray, s, r2)) out[next++] = r2;
       }
     }
-    if (out >= 0) buf.count[out] = next;
+    // The append: the next bounce's queue count, as the device's atomic counter leaves it.
+    if (out && counters) counters[gpu::RAIO_COUNTER_QUEUE + p.bounce + 1] = std::uint32_t(next);
     return n;
   }
 

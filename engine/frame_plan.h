@@ -1,6 +1,6 @@
-// The frames Raio renders, as frame graphs: the full chain (raygen -> intersect -> shade ->
-// occlude, repeated per mirror bounce) and the paper's reduced tests (F5/F6 fills, F7 ray
-// directions). Every executor runs these graphs; none has a special path for a test.
+// The frames Raio renders, as frame graphs: the full chain (raygen, then per mirror bounce the
+// queue bookkeeping, intersect, shade and occlude) and the paper's reduced tests (F5/F6 fills,
+// F7 ray directions). Every executor runs these graphs; none has a special path for a test.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -30,23 +30,12 @@ struct FramePlanOptions {
   std::size_t materials = 0;
 };
 
-// Buffer ids of the standard graph, kNoBuffer where the frame has no such buffer.
 struct RenderGraph {
   FrameGraph graph;
   FramePlanOptions options;
-  BufferId triangles = kNoBuffer;
-  BufferId nodes = kNoBuffer;
-  BufferId normals = kNoBuffer;
-  BufferId materials = kNoBuffer;
-  BufferId lights = kNoBuffer;
-  BufferId film = kNoBuffer;  // vec4 per region pixel: radiance summed over samples
-  BufferId aov = kNoBuffer;   // AovItem per region pixel
-  BufferId rays[2] = {kNoBuffer, kNoBuffer};  // ping-pong ray queues (counted)
-  BufferId hits = kNoBuffer;
-  BufferId shadows = kNoBuffer;  // light_count slots per ray
 };
 
-// Builds and compiles the graph.
+// Builds and compiles the graph. Throws Error("--depth") past the tracked bounces.
 RenderGraph build_frame_graph(const FramePlanOptions& options);
 
 }  // namespace raio

@@ -24,4 +24,29 @@ void validate(const RenderSettings& s) {
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
 }
 
+IntersectMethod parse_intersect_method(const std::string& t) {
+  if (t == "watertight") return IntersectMethod::watertight;
+  if (t == "mt-epsilon") return IntersectMethod::mt_epsilon;
+  throw Error("--intersect", "unknown method '" + t + "' (watertight, mt-epsilon)");
+}
+
+const char* intersect_method_name(IntersectMethod m) {
+  return m == IntersectMethod::watertight ? "watertight" : "mt-epsilon";
+}
+
+Accel parse_accel(const std::string& t) {
+  if (t == "auto") return Accel::auto_select;
+  if (t == "bvh") return Accel::bvh;
+  if (t == "list") return Accel::list;
+  throw Error("--accel", "unknown acceleration '" + t + "' (auto, bvh, list)");
+}
+
+const char* accel_name(Accel a) {
+  switch (a) {
+    case Accel::list: return "list";
+    case Accel::bvh: return "bvh";
+    default: return "auto";
+  }
+}
+
 }  // namespace raio

@@ -31,6 +31,13 @@ struct RenderSettings {
 // Throws raio::Error naming the offending setting (where = "--width" etc).
 void validate(const RenderSettings& s);
 
+// The enums' names on the command line, parsed and printed in one place for every front end.
+// The parsers throw Error("--intersect" / "--accel", ...) listing the names.
+IntersectMethod parse_intersect_method(const std::string& text);
+const char* intersect_method_name(IntersectMethod m);  // watertight, mt-epsilon
+Accel parse_accel(const std::string& text);
+const char* accel_name(Accel a);  // auto, list, bvh
+
 inline constexpr std::uint32_t kMaxImageSide = 32768;
 inline constexpr std::uint32_t kMaxSpp = 1u << 20;
 inline constexpr std::uint32_t kMaxDepth = 64;

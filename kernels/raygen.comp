@@ -4,9 +4,10 @@
 #include "bindings.glsl"
 #include "shared/stages.h"
 
-// Slot row pair s -> row pair of the tile. lavapipe hands each of its T threads one contiguous
-// T-th of a dispatch's workgroups; in row order a thread would get one band of the tile (the
-// sky, say) and another the costly band, and the first to finish would idle. So the first
+// Slot row pair s -> row pair of the tile. Where the device profile says a dispatch is split
+// into T contiguous ranges of workgroups, one per thread (lavapipe; SPEC_DISPATCH_RANGES = T),
+// in row order a thread would get one band of the tile (the sky, say) and another the costly
+// band, and the first to finish would idle. So the first
 // T * (R / T) row pairs (R / T is PassParams.range_row_pairs) are dealt round-robin: the
 // k-th T-th of the slots holds rows k, k + T, k + 2T, ..., every band of the tile. A
 // bijection of [0, R): the R % T last rows stay. The passes after raygen consume the queue in
@@ -28,7 +29,7 @@ uint block_order(FrameParams f, uint i) {
   // exact_divmod rather than / and %: lavapipe scalarizes an integer division into eight.
   if (tw % 4u != 0u || exact_divmod(f.tile_pixels, pair).y != 0u) return i;
   uvec2 rp = exact_divmod(i, pair);
-  uint row_pair = deal_rows(rp.x, u_pass.range_row_pairs, u_pass.dispatch_ranges);
+  uint row_pair = deal_rows(rp.x, u_pass.range_row_pairs, SPEC_DISPATCH_RANGES);
   uint in_pair = rp.y;
   uint block = in_pair >> 3u;
   uint k = in_pair & 7u;

@@ -99,7 +99,7 @@ std::vector<int> counts(std::uint32_t w, std::uint32_t h, const std::vector<cons
 
 struct Devices {
   std::unique_ptr<Backend> cpu = cpu::make_cpu_backend(1);
-  std::unique_ptr<Backend> vk = vk::make_vulkan_backend({"", true});  // no device: the test fails
+  std::unique_ptr<Backend> vk = vk::make_vulkan_backend(vk::vulkan_options("", true));  // no device: the test fails
   std::size_t validation_before = vk::validation_message_count();
   ~Devices() { EXPECT_EQ(vk::validation_message_count(), validation_before) << "Vulkan validation messages"; }
 };
@@ -216,6 +216,179 @@ TEST(Hybrid, SamplesOverSeveralCallsEqualOneCall) {
     if (seed) {
       EXPECT_FALSE(vk.uploaded.empty()) << "random deals move tiles between devices";
     }
+  }
+}
+
+}  // namespace
+}  // namespace raio
+
+namespace raio {
+namespace {
+
+// Two facing mirrors a camera looks between: every path bounces as deep as --depth allows.
+Scene mirror_corridor() {
+  Scene s;
+  s.source = "mirror corridor";
+  gpu::Material m = default_material();
+  m.diffuse = glm::vec3(0.1f);
+  m.specular = glm::vec3(0.0f);
+  m.mirror = glm::vec3(0.9f);
+  s.materials = {m};
+  const float e = 400.0f;
+  for (float z : {-1.0f, 1.0f}) {
+    add_triangle(s, {-e, -e, z}, {e, -e, z}, {e, e, z}, 0, nullptr);
+    add_triangle(s, {-e, -e, z}, {e, e, z}, {-e, e, z}, 0, nullptr);
+  }
+  gpu::Light l{};
+  l.type = gpu::RAIO_LIGHT_POINT;
+  l.position = {0.3f, 0.2f, 0.0f};
+  l.intensity = glm::vec3(2.0f);
+  s.lights = {l};
+  CameraDesc c;
+  c.yfov = 0.6f;
+  // At z = 0.5 looking down -Z, turned a little about Y and X so paths drift along the mirrors.
+  c.to_world = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 0.5f)) *
+               glm::rotate(glm::mat4(1.0f), 0.2f, glm::vec3(0, 1, 0)) *
+               glm::rotate(glm::mat4(1.0f), 0.1f, glm::vec3(1, 0, 0));
+  s.cameras = {c};
+  return s;
+}
+
+// The depth limit has one owner (RAIO_MAX_DEPTH): --depth accepts it and the Vulkan counter
+// buffer tracks it, so a path can bounce the whole way on every device (it failed mid-frame at
+// bounce 31 before).
+TEST(Hybrid, DeepestPathsRenderAlikeOnEveryDevice) {
+  Devices d;
+  const Scene scene = mirror_corridor();
+  RenderSettings rs = settings(24, 16, 1);
+  rs.depth = kMaxDepth;
+  const RenderResult want = on(scene, rs, {d.cpu.get()});
+  EXPECT_EQ(want.stats.reflection_rays, std::uint64_t(kMaxDepth) * 24 * 16);  // every path, every bounce
+  EXPECT_TRUE(same_bits(want, on(scene, rs, {d.vk.get()})));
+  SchedulerOptions o;
+  o.random_deal = 3;
+  RenderSettings r = rs;
+  r.max_tile_pixels = 50;
+  EXPECT_TRUE(same_bits(want, on(scene, r, {d.cpu.get(), d.vk.get()}, o)));
+  rs.depth = kMaxDepth + 1;
+  EXPECT_THROW(validate(rs), Error);
+}
+
+// The GPU profile (storage-buffer reads, no dispatch ranges) on lavapipe: the same image, and
+// validation clean with the other binding layout.
+TEST(Hybrid, GpuProfileRendersTheSameImage) {
+  Devices d;
+  vk::VulkanOptions o = vk::vulkan_options("", true);
+  o.profile = "gpu";
+  auto gpu_profile = vk::make_vulkan_backend(o);
+  const Scene scene = mirror_f9();
+  RenderSettings rs = settings(64, 48, 2);
+  rs.max_tile_pixels = 700;
+  const RenderResult want = on(scene, rs, {d.cpu.get()});
+  EXPECT_TRUE(same_bits(want, on(scene, rs, {gpu_profile.get()})));
+  EXPECT_TRUE(same_bits(want, on(scene, rs, {d.cpu.get(), gpu_profile.get()})));
+}
+
+SchedulerOptions fault(const std::string& device, std::size_t after, bool at_resolve = false, std::uint64_t deal = 0) {
+  SchedulerOptions o;
+  o.random_deal = deal;
+  FaultInjection f;
+  f.device = device;
+  f.after_tiles = after;
+  f.at_resolve = at_resolve;
+  o.faults.push_back(f);
+  return o;
+}
+
+// A device that fails mid-frame gives its unresolved tiles back; the others finish the frame,
+// which is the same image, and the frame names the device in a warning.
+TEST(Hybrid, AFailingDeviceLeavesTheFrameToTheOthers) {
+  Devices d;
+  const Scene scene = mirror_f9();
+  RenderSettings rs = settings(80, 48, 2);
+  const RenderResult want = on(scene, rs, {d.cpu.get()});
+  rs.max_tile_pixels = 400;
+  struct Case {
+    std::string device;
+    std::size_t after;
+    bool at_resolve;
+    std::uint64_t deal;
+  };
+  // Dealt frames, so which device holds which tile when the fault fires is the seed's (threaded
+  // frames with a fault: tests/test_cli_devices.cpp, on a frame big enough for both devices).
+  const Case cases[] = {{"vulkan:0", 0, false, 14}, {"vulkan:0", 0, true, 15}, {"cpu", 1, false, 16},
+                        {"cpu", 3, false, 11},      {"vulkan:0", 4, false, 12}, {"vulkan:0", 2, true, 13}};
+  for (const Case& c : cases) {
+    // Each case its own devices: a failed device stays failed for its scheduler's life.
+    auto cpu = cpu::make_cpu_backend(1);
+    auto vkb = vk::make_vulkan_backend(vk::vulkan_options("", true));
+    Recording rc(*cpu, "cpu"), rv(*vkb, vkb->id());
+    const RenderResult got = on(scene, rs, {&rc, &rv}, fault(c.device, c.after, c.at_resolve, c.deal));
+    SCOPED_TRACE(c.device + " after " + std::to_string(c.after) + (c.at_resolve ? " at resolve" : "") + " deal " +
+                 std::to_string(c.deal));
+    EXPECT_TRUE(same_bits(want, got));
+    ASSERT_EQ(got.stats.warnings.size(), 1u);
+    EXPECT_NE(got.stats.warnings[0].find("device " + c.device + " failed"), std::string::npos) << got.stats.warnings[0];
+    const std::size_t failed = c.device == "cpu" ? 0 : 1;
+    EXPECT_TRUE(got.stats.devices[failed].failed);
+    EXPECT_DOUBLE_EQ(got.stats.devices[failed].share, 0.0);
+    EXPECT_DOUBLE_EQ(got.stats.devices[1 - failed].share, 1.0);
+    // Every pixel was delivered once, by the device that stayed.
+    const std::vector<int> resolved = counts(80, 48, {failed ? &rc.resolved : &rv.resolved});
+    for (std::size_t i = 0; i < resolved.size(); ++i) ASSERT_EQ(resolved[i], 1) << "pixel " << i;
+  }
+}
+
+TEST(Hybrid, WhenEveryDeviceFailsTheFrameFails) {
+  Devices d;
+  const Scene scene = mirror_f9();
+  RenderSettings rs = settings(40, 30, 1);
+  SchedulerOptions o = fault("cpu", 1);
+  FaultInjection f;
+  f.device = d.vk->id();
+  f.after_tiles = 0;
+  o.faults.push_back(f);
+  rs.max_tile_pixels = 200;
+  try {
+    on(scene, rs, {d.cpu.get(), d.vk.get()}, o);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("every device failed"), std::string::npos) << what;
+    EXPECT_NE(what.find("cpu: "), std::string::npos) << what;
+    EXPECT_NE(what.find(d.vk->id() + ": "), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "one line";
+  }
+}
+
+// In the preview's later samples the host film holds every pixel's sums, so a Vulkan device
+// that fails halfway is replaced by uploading those sums to the others.
+TEST(Hybrid, AFailureBetweenSamplesKeepsTheSums) {
+  Devices d;
+  const Scene scene = mirror_f9();
+  RenderSettings rs = settings(64, 48, 3);
+  rs.aov = false;
+  const RenderResult want = on(scene, rs, {d.cpu.get()});
+  RenderJob job = make_render_job(scene, rs);
+  auto vkb = vk::make_vulkan_backend(vk::vulkan_options("", true));
+  d.cpu->load_scene(job.prepared);
+  vkb->load_scene(job.prepared);
+  // Its fourth tile is in the second sample: 64x48 at 400-pixel tiles is 8+ tiles a sample.
+  TileScheduler sched({d.cpu.get(), vkb.get()}, fault(vkb->id(), 3, false, 21));
+  HostFilm film;
+  film.reset({0, 0, 64, 48}, false);
+  FrameInput in;
+  in.fp = frame_params(job);
+  in.camera = job.camera;
+  in.host = &film;
+  in.max_tile_pixels = 400;
+  in.graph = [&](std::size_t t, std::size_t f) { return graph_for(job, t, f); };
+  sched.begin(in);
+  for (std::uint32_t k = 0; k < 3; ++k) EXPECT_FALSE(sched.render(k, 1).host_film_damaged);
+  EXPECT_TRUE(sched.failed(1));
+  for (std::size_t i = 0; i < want.image.size(); ++i) {
+    const glm::vec3 got = glm::vec3(film.sums[i]) * (1.0f / 3.0f);
+    ASSERT_EQ(std::memcmp(&got, &want.image[i], sizeof got), 0) << "pixel " << i;
   }
 }
 

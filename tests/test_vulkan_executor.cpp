@@ -13,6 +13,7 @@
 #include "engine/frame_plan.h"
 #include "engine/vulkan/context.h"
 #include "engine/vulkan/vulkan_backend.h"
+#include "shared/bindings.h"
 #include "shared/stages.h"
 
 namespace raio {
@@ -135,7 +136,7 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
 
 std::unique_ptr<Backend> make_backend() {
   // No try/catch: a missing device must fail the test, not skip it.
-  auto b = vk::make_vulkan_backend({"", true});
+  auto b = vk::make_vulkan_backend(vk::vulkan_options("", true));
   std::printf("ran on %s\n", b->device().c_str());
   return b;
 }
@@ -221,7 +222,7 @@ void check_frame(const Frame& f) {
   backend->resolve(tiles);
   const Transfers t1 = backend->transfers();
   // The film crosses once, after every sample: one vec4 (and one AovItem) per pixel.
-  const bool aov = f.aov && rg.aov != kNoBuffer;
+  const bool aov = f.aov && rg.graph.buffer_at(RAIO_BIND_AOV) != kNoBuffer;
   EXPECT_EQ(t1.to_host - t0.to_host, std::uint64_t(pixels) * (sizeof(glm::vec4) + (aov ? sizeof(AovItem) : 0)));
 
   double max_diff = 0.0, sum2 = 0.0;

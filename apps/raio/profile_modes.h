@@ -15,7 +15,8 @@ namespace raio::app {
 struct ProfileOptions {
   std::string scene = "paper:f9";
   RenderSettings settings;  // width, height, spp, depth, seed, method, accel
-  std::vector<std::string> backends;  // empty: cpu, plus vulkan when a device exists
+  std::vector<std::string> backends;  // device lists, one per configuration; empty: cpu, plus vulkan when a device exists
+  std::string balance = "guided";
   std::vector<int> threads;           // empty: 1 and all hardware threads
   std::string device;
   bool validation = false;

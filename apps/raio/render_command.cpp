@@ -27,8 +27,20 @@ struct RenderOptions {
   std::string stats;
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
+  std::string balance = "guided";
   bool quiet = false;
 };
+
+// "cpu 64% (x86-64, ...), vulkan:0 36% (llvmpipe ...)": each device and its share of the frame.
+std::string device_summary(const FrameStats& s) {
+  std::string out;
+  char buf[64];
+  for (const DeviceStats& d : s.devices) {
+    std::snprintf(buf, sizeof buf, " %.0f%%", 100.0 * d.share);
+    out += (out.empty() ? "" : ", ") + d.id + (d.failed ? " failed" : buf) + " (" + d.device + ")";
+  }
+  return out;
+}
 
 std::string stage_summary(const FrameStats& s) {
   std::string out;
@@ -42,20 +54,8 @@ std::string stage_summary(const FrameStats& s) {
 
 void run(const RenderOptions& o) {
   RenderSettings s = o.settings;
-  if (o.intersect == "watertight")
-    s.method = IntersectMethod::watertight;
-  else if (o.intersect == "mt-epsilon")
-    s.method = IntersectMethod::mt_epsilon;
-  else
-    throw Error("--intersect", "unknown method '" + o.intersect + "' (watertight, mt-epsilon)");
-  if (o.accel == "auto")
-    s.accel = Accel::auto_select;
-  else if (o.accel == "bvh")
-    s.accel = Accel::bvh;
-  else if (o.accel == "list")
-    s.accel = Accel::list;
-  else
-    throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
+  s.method = parse_intersect_method(o.intersect);
+  s.accel = parse_accel(o.accel);
   s.aov = !o.aov.empty();
   validate(s);
   // Everything that can fail cheaply fails before the render starts.
@@ -69,14 +69,18 @@ void run(const RenderOptions& o) {
                  scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
   RenderJob job = make_render_job(scene, s);
 
-  BackendChoice choice = choose_backend(o.backend);
+  const SchedulerOptions scheduling = scheduler_options(o.balance);
+  DeviceSet devices = make_devices(o.backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
   if (!o.quiet)
     for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
-  if (!o.quiet && !choice.reason.empty())
-    std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
-  choice.backend->load_scene(job.prepared);
-  TileScheduler devices({choice.backend.get()});
+  if (!o.quiet && !devices.reason.empty()) {
+    std::string names;
+    for (const auto& d : devices.devices) names += (names.empty() ? "" : ",") + d->id();
+    std::fprintf(stderr, "raio: backend %s (%s)\n", names.c_str(), devices.reason.c_str());
+  }
+  for (const auto& d : devices.devices) d->load_scene(job.prepared);  // once per device
+  TileScheduler scheduler(devices.pointers(), scheduling);
   Progress progress("rendering", !o.quiet);
   FrameCallbacks cb;
   cb.progress = [&](double f) { progress.update(f); };
@@ -92,8 +96,9 @@ void run(const RenderOptions& o) {
     }
     std::cout.flush();
   };
-  RenderResult result = render_frame(job, devices, cb);
+  RenderResult result = render_frame(job, scheduler, cb);
   progress.finish();
+  for (const std::string& w : result.stats.warnings) std::fprintf(stderr, "raio: warning: %s\n", w.c_str());
   if (o.backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
@@ -110,8 +115,8 @@ void run(const RenderOptions& o) {
   }
   const FrameStats& st = result.stats;
   if (!o.quiet)
-    std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                st.backend.c_str(), st.device.c_str(), s.width, s.height, s.spp, job.triangles,
+    std::printf("raio: %s %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                device_summary(st).c_str(), result.width, result.height, s.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
 }
@@ -128,11 +133,17 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all)")->capture_default_str();
-  cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, "The CPU device's threads (0: all; lavapipe's are LP_NUM_THREADS)")
+      ->capture_default_str();
+  cmd->add_option("--backend", o->backend.backend,
+                  "Devices, a comma list: cpu, vulkan, vulkan:INDEX, vulkan:NAME; or all, or auto (every hardware "
+                  "GPU, else the CPU)")
+      ->capture_default_str();
+  cmd->add_option("--balance", o->balance, "How tiles are dealt over devices: guided or slabs (see docs/hybrid.md)")
+      ->capture_default_str();
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
-  cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
+  cmd->add_option("--device", o->backend.device, "The Vulkan device `vulkan` means: index or name (see raio info)");
   cmd->add_flag("--validation", o->backend.validation, "Enable Vulkan validation; fail on any message");
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();

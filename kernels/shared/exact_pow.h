@@ -1,8 +1,9 @@
 // pow(x, y) for shading, the same bits on every device: written with +, *, / and bit moves
 // only (each correctly rounded in IEEE single precision and never contracted: -ffp-contract=off
 // on the CPU, NoContraction in the kernels), so no driver's pow(), exp2() or log2() decides a
-// pixel. Built-in pow() is exp2(y * log2(x)) of driver precision (lavapipe's differs from the
-// C library's in the last bit), which made a tile's pixels depend on the device rendering it.
+// pixel. Built-in pow() is exp2(y * log2(x)) of driver precision (a software driver's was seen
+// to differ from the C library's in the last bit), which made a tile's pixels depend on the
+// device rendering it.
 // Accuracy: a few ulps of x^y (log2 by the atanh series on [sqrt(1/2), sqrt(2)), exp2 by its
 // Taylor series on [-1/2, 1/2]), tested against std::pow in tests/test_shading.cpp.
 #ifndef RAIO_EXACT_POW_H
