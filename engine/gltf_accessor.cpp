@@ -1,8 +1,10 @@
 // Reads glTF accessors into plain arrays. tinygltf parses the JSON but checks no offsets, so
 // every byte range is checked here before it is read: a bad file must give an error, never a
 // read past a buffer.
+#include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "gltf_internal.h"
@@ -10,6 +12,15 @@
 namespace raio::gltf {
 
 void fail(const std::string& what) { throw Problem(what); }
+
+float to_float(double v, const std::string& label) {
+  if (!std::isfinite(v) || std::abs(v) > double(std::numeric_limits<float>::max())) {
+    std::ostringstream text;
+    text << v;
+    fail(label + " is " + text.str() + ", which overflows float (largest 3.4e38)");
+  }
+  return static_cast<float>(v);
+}
 
 namespace {
 

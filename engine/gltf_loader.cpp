@@ -1,6 +1,7 @@
 // Entry points of the glTF loader: read the file, tell .glb from .gltf, check what tinygltf
-// does not (GLB framing, JSON syntax with a position, required extensions), run tinygltf,
-// and turn every failure into a one-line raio::Error naming the file.
+// does not (GLB framing, the JSON pre-scan of gltf_json_scan.cpp, buffer URIs, required
+// extensions), run tinygltf on the checked files only, and turn every failure, tinygltf's
+// exceptions included, into a one-line raio::Error naming the file.
 #include "gltf_loader.h"
 
 #include <algorithm>
@@ -10,8 +11,6 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-
-#include <nlohmann/json.hpp>
 
 #include "error.h"
 #include "gltf_internal.h"
@@ -64,37 +63,22 @@ std::string one_line(const std::string& raw) {
   return out;
 }
 
+// tinygltf looks for every image file; the loader lets it find none (images are not decoded,
+// so they are never opened) and says so once in build_scene's texture warning instead.
+bool is_image_lookup_note(const std::string& line) {
+  return line.rfind("File not found : ", 0) == 0 || line.rfind("Failed to load external 'uri' for image", 0) == 0;
+}
+
 void add_warnings(const std::string& text, std::vector<std::string>& out) {
   std::string line;
   for (char ch : text + "\n") {
     if (ch == '\n' || ch == '\r') {
-      if (!line.empty()) out.push_back(line);
+      if (!line.empty() && !is_image_lookup_note(line)) out.push_back(line);
       line.clear();
     } else {
       line += ch;
     }
   }
-}
-
-// nlohmann reports the line and column of a syntax error; tinygltf does not.
-void check_json(std::string_view text) {
-  if (nlohmann::json::accept(text)) {
-    // accept() says nothing about the top level; glTF needs an object there.
-    std::size_t i = text.find_first_not_of(" \t\r\n");
-    if (i == std::string_view::npos || text[i] != '{')
-      fail("malformed JSON: the top level is not an object");
-    return;
-  }
-  try {
-    const nlohmann::json parsed = nlohmann::json::parse(text);
-    (void)parsed;
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    // "[json.exception.parse_error.101] parse error at line 1, column 2: ..." -> keep the rest.
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    fail("malformed JSON: " + one_line(what));
-  }
-  fail("malformed JSON");
 }
 
 std::uint32_t le32(const unsigned char* p) {
@@ -103,7 +87,7 @@ std::uint32_t le32(const unsigned char* p) {
 }
 
 // GLB framing per glTF 2.0 section 4.4: a 12-byte header, then a JSON chunk first.
-void check_glb(const std::vector<unsigned char>& bytes) {
+gltf::JsonFacts check_glb(std::span<const unsigned char> bytes) {
   if (bytes.size() < 20)
     fail("truncated GLB: " + std::to_string(bytes.size()) +
          " bytes, less than a header and one chunk header");
@@ -124,7 +108,7 @@ void check_glb(const std::vector<unsigned char>& bytes) {
     if (std::uint64_t(at) + 8 + bin_len > length)
       fail("truncated GLB: BIN chunk of " + std::to_string(bin_len) + " bytes runs past the end");
   }
-  check_json(std::string_view(reinterpret_cast<const char*>(&bytes[20]), json_len));
+  return gltf::scan_json(std::string_view(reinterpret_cast<const char*>(&bytes[20]), json_len));
 }
 
 // Images are never decoded: textures are unsupported, and decoding costs time and can fail.
@@ -152,38 +136,64 @@ Scene finish(bool ok, const std::string& err, const std::string& warn,
   return scene;
 }
 
+// tinygltf joins URIs to this string itself; "" would make them relative to the working folder.
+std::string tinygltf_base(const std::filesystem::path& base_dir) {
+  return base_dir.empty() ? std::string(".") : base_dir.string();
+}
+
 Scene parse_text(std::string_view text, const std::string& where,
-                 const std::filesystem::path& base_dir) {
-  check_json(text);
-  if (text.size() > std::numeric_limits<unsigned int>::max()) fail("file too large (over 4 GiB)");
+                 const std::filesystem::path& base_dir, const GltfOptions& options) {
+  if (text.size() > kMaxGltfFileBytes) fail("file too large (over 4 GiB)");
+  const gltf::JsonFacts facts = gltf::scan_json(text);
+  gltf::FileGrant grant;
+  const std::string base = tinygltf_base(base_dir);
+  gltf::grant_buffers(facts, base_dir, base, false, options.allow_external_uris, grant);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image, nullptr);
+  loader.SetFsCallbacks(gltf::granted_fs(grant));
   tinygltf::Model model;
   std::string err, warn;
   const bool ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
-                                             static_cast<unsigned int>(text.size()),
-                                             base_dir.string());
+                                             static_cast<unsigned int>(text.size()), base);
   return finish(ok, err, warn, model, where);
 }
 
-Scene parse_glb(const std::vector<unsigned char>& bytes, const std::string& where,
-                const std::filesystem::path& base_dir) {
-  check_glb(bytes);
-  if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail("file too large (over 4 GiB)");
+Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
+                const std::filesystem::path& base_dir, const GltfOptions& options) {
+  if (bytes.size() > kMaxGltfFileBytes) fail("file too large (over 4 GiB)");
+  const gltf::JsonFacts facts = check_glb(bytes);
+  gltf::FileGrant grant;
+  const std::string base = tinygltf_base(base_dir);
+  gltf::grant_buffers(facts, base_dir, base, true, options.allow_external_uris, grant);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image, nullptr);
+  loader.SetFsCallbacks(gltf::granted_fs(grant));
   tinygltf::Model model;
   std::string err, warn;
   const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                              static_cast<unsigned int>(bytes.size()),
-                                              base_dir.string());
+                                              static_cast<unsigned int>(bytes.size()), base);
   return finish(ok, err, warn, model, where);
+}
+
+Scene parse_bytes(std::span<const unsigned char> bytes, const std::string& where, const std::string& ext,
+                  const std::filesystem::path& base_dir, const GltfOptions& options) {
+  if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)
+    return parse_glb(bytes, where, base_dir, options);
+  if (ext == ".glb") fail("not a GLB file (no 'glTF' magic at the start)");
+  if (bytes.empty()) fail("empty file");
+  return parse_text(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), where,
+                    base_dir, options);
 }
 
 std::vector<unsigned char> read_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail("file not found");
   if (std::filesystem::is_directory(path, ec)) fail("is a directory, not a glTF file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) fail("cannot read the file's size: " + ec.message());
+  if (size > kMaxGltfFileBytes)
+    fail(std::to_string(size) + " bytes: larger than the limit of " + std::to_string(kMaxGltfFileBytes) +
+         " (see README \"Limits\")");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("cannot open file for reading");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
@@ -192,38 +202,45 @@ std::vector<unsigned char> read_file(const std::filesystem::path& path) {
   return bytes;
 }
 
-}  // namespace
-
-Scene load_gltf_file(const std::filesystem::path& path) {
-  const std::string where = path.string();
+// Runs one load and turns every failure into raio::Error(where, one line): the loader's own
+// problems, running out of memory, and whatever a dependency throws (tinygltf indexes with
+// .at() and lets std::out_of_range escape on some malformed files).
+template <class Load>
+Scene guarded(const std::string& where, Load load) {
   try {
-    const std::vector<unsigned char> bytes = read_file(path);
-    const std::filesystem::path base = path.parent_path();
-    if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0)
-      return parse_glb(bytes, where, base);
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == ".glb") fail("not a GLB file (no 'glTF' magic at the start)");
-    if (bytes.empty()) fail("empty file");
-    return parse_text(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
-                      where, base);
+    return load();
   } catch (const gltf::Problem& p) {
     throw Error(where, p.what());
+  } catch (const Error&) {
+    throw;
   } catch (const std::bad_alloc&) {
     throw Error(where, "out of memory while loading");
+  } catch (const std::exception& e) {
+    throw Error(where, "loading failed: " + one_line(e.what()));
   }
 }
 
+}  // namespace
+
+Scene load_gltf_file(const std::filesystem::path& path, const GltfOptions& options) {
+  const std::string where = path.string();
+  return guarded(where, [&] {
+    const std::vector<unsigned char> bytes = read_file(path);
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return parse_bytes(bytes, where, ext, path.parent_path(), options);
+  });
+}
+
 Scene load_gltf_text(std::string_view json_text, const std::string& name,
-                     const std::filesystem::path& base_dir) {
-  try {
-    return parse_text(json_text, name, base_dir);
-  } catch (const gltf::Problem& p) {
-    throw Error(name, p.what());
-  } catch (const std::bad_alloc&) {
-    throw Error(name, "out of memory while loading");
-  }
+                     const std::filesystem::path& base_dir, const GltfOptions& options) {
+  return guarded(name, [&] { return parse_text(json_text, name, base_dir, options); });
+}
+
+Scene load_gltf_bytes(std::span<const unsigned char> bytes, const std::string& name,
+                      const std::filesystem::path& base_dir, const GltfOptions& options) {
+  return guarded(name, [&] { return parse_bytes(bytes, name, "", base_dir, options); });
 }
 
 }  // namespace raio

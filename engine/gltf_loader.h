@@ -6,8 +6,16 @@
 // non-finite vertices are dropped by add_triangle() and counted, so ids stay dense.
 // Materials follow docs/materials.md. Every failure is a raio::Error with a one-line message
 // whose where() is the file (or the name given to load_gltf_text).
+//
+// Files are hostile until checked (README "Limits"): the JSON's nesting, the node hierarchy
+// and every size are checked against the limits below before anything is allocated for them,
+// and buffer URIs resolve inside the asset's folder only. Image files are never opened (they
+// are not decoded).
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -15,11 +23,33 @@
 
 namespace raio {
 
+// Deeper JSON is refused before any parser recurses into it (glTF's own objects nest ~8 deep).
+inline constexpr std::size_t kMaxJsonDepth = 64;
+// tinygltf takes a 32-bit length; checked before the file is read.
+inline constexpr std::uint64_t kMaxGltfFileBytes = (std::uint64_t{1} << 32) - 1;
+// External buffer files, checked (by size on disk) before they are read.
+inline constexpr std::uint64_t kMaxBufferBytes = (std::uint64_t{1} << 32) - 1;
+inline constexpr std::size_t kMaxNodes = std::size_t{1} << 20;
+// Elements of one accessor (vertices, indices), checked before its array is allocated.
+inline constexpr std::size_t kMaxAccessorElements = std::size_t{1} << 28;
+// Triangles of a whole scene (48 B each, plus normals and BVH nodes), checked per primitive
+// before its triangles are added.
+inline constexpr std::size_t kMaxTriangles = std::size_t{1} << 26;
+
+struct GltfOptions {
+  // Lets buffer URIs leave the asset's folder: `..` above it, absolute paths, file: URIs.
+  bool allow_external_uris = false;
+};
+
 // .gltf or .glb, told apart by the GLB magic bytes rather than the file name.
-Scene load_gltf_file(const std::filesystem::path& path);
+Scene load_gltf_file(const std::filesystem::path& path, const GltfOptions& options = {});
 
 // A .gltf document held in memory; relative buffer URIs resolve against base_dir.
 Scene load_gltf_text(std::string_view json_text, const std::string& name,
-                     const std::filesystem::path& base_dir);
+                     const std::filesystem::path& base_dir, const GltfOptions& options = {});
+
+// .gltf text or .glb bytes held in memory (the fuzz target's entry point).
+Scene load_gltf_bytes(std::span<const unsigned char> bytes, const std::string& name,
+                      const std::filesystem::path& base_dir, const GltfOptions& options = {});
 
 }  // namespace raio

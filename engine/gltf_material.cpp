@@ -27,7 +27,7 @@ glm::vec3 read_rgb(const tinygltf::Value& v, const std::string& label) {
     const tinygltf::Value& c = v.Get(i);
     if (!c.IsNumber() || !std::isfinite(c.GetNumberAsDouble()))
       fail(label + " must be an array of 3 finite numbers");
-    out[i] = static_cast<float>(c.GetNumberAsDouble());
+    out[i] = to_float(c.GetNumberAsDouble(), label);
   }
   return out;
 }
@@ -55,7 +55,7 @@ void apply_raio_extras(const tinygltf::Value& extras, const std::string& label,
       if (!v.IsNumber() || !(v.GetNumberAsDouble() >= 0.0) ||
           !std::isfinite(v.GetNumberAsDouble()))
         fail(kl + " must be a finite number >= 0");
-      m.shininess = static_cast<float>(v.GetNumberAsDouble());
+      m.shininess = to_float(v.GetNumberAsDouble(), kl);
     } else {
       warnings.push_back(kl + " is not a known field (ambient, diffuse, specular, shininess, "
                          "mirror); ignored");

@@ -1,6 +1,11 @@
 // The node walk that defines load order (and so the primid AOV): depth-first over the
 // default scene's root nodes, each node's mesh primitives in order, triangles in index order.
 // Positions and normals are flattened to world space here.
+//
+// The hierarchy is checked first (glTF 2.0 section 3.5.3: a node has at most one parent, no
+// cycles, scene roots have none), which makes the walk visit each node once: a file whose 40
+// nodes each list the next one twice has 2^40 paths, and was walked path by path. The walk
+// keeps its own stack, so a chain as long as kMaxNodes cannot overflow the thread's.
 #include <array>
 #include <cmath>
 #include <string>
@@ -10,13 +15,11 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gltf_internal.h"
+#include "gltf_loader.h"
 
 namespace raio::gltf {
 
 namespace {
-
-// glTF nests nodes as deep as it likes; a cycle (invalid) must not overflow the stack.
-constexpr std::size_t max_node_depth = 1024;
 
 const char* mode_name(int mode) {
   switch (mode) {
@@ -81,6 +84,45 @@ glm::vec3 unit_or(const glm::dvec3& v, const glm::vec3& fallback) {
   return glm::vec3(v / len);
 }
 
+std::string node_name(std::size_t i) { return "node " + std::to_string(i); }
+
+// parent[i]: the one node listing i as a child, or -1. Fails on a second parent, a child
+// listed twice, an index out of range and a cycle.
+std::vector<int> check_hierarchy(const tinygltf::Model& model) {
+  const std::size_t n = model.nodes.size();
+  if (n > kMaxNodes)
+    fail(std::to_string(n) + " nodes: more than the limit of " + std::to_string(kMaxNodes));
+  std::vector<int> parent(n, -1);
+  for (std::size_t p = 0; p < n; ++p) {
+    for (int c : model.nodes[p].children) {
+      if (c < 0 || static_cast<std::size_t>(c) >= n)
+        fail(node_name(p) + " names child node " + std::to_string(c) + ", which does not exist");
+      const auto ci = static_cast<std::size_t>(c);
+      if (ci == p) fail(node_name(p) + " is its own ancestor (cycle in node tree)");
+      if (parent[ci] == int(p))
+        fail(node_name(ci) + " is listed twice as a child of " + node_name(p) +
+             " (glTF allows a node one parent, once)");
+      if (parent[ci] >= 0)
+        fail(node_name(ci) + " has two parents, " + node_name(std::size_t(parent[ci])) + " and " + node_name(p) +
+             " (glTF allows a node one parent)");
+      parent[ci] = int(p);
+    }
+  }
+  // With one parent each, a cycle is a parent chain that comes back to where it started.
+  std::vector<unsigned char> state(n, 0);  // 0 unseen, 1 on the chain being followed, 2 done
+  for (std::size_t start = 0; start < n; ++start) {
+    std::size_t i = start;
+    while (state[i] == 0 && parent[i] >= 0) {
+      state[i] = 1;
+      i = std::size_t(parent[i]);
+    }
+    if (state[i] == 1) fail(node_name(i) + " is its own ancestor (cycle in node tree)");
+    for (std::size_t j = start; state[j] == 1; j = std::size_t(parent[j])) state[j] = 2;
+    state[i] = 2;
+  }
+  return parent;
+}
+
 class Walker {
  public:
   Walker(const tinygltf::Model& model, Scene& scene) : model_(model), scene_(scene) {}
@@ -92,28 +134,36 @@ class Walker {
       scene_.materials.push_back(map_material(model_.materials[i], int(i), scene_.warnings));
       if (material_uses_textures(model_.materials[i])) ++textured_materials_;
     }
-    on_path_.assign(model_.nodes.size(), false);
-    for (int r : roots) visit(r, glm::dmat4(1.0), 0);
+    walk(roots);
     finish();
   }
 
  private:
   std::vector<int> root_nodes() const {
+    const std::vector<int> parent = check_hierarchy(model_);
     if (!model_.scenes.empty()) {
       int s = model_.defaultScene;
       if (s < 0) s = 0;
       if (static_cast<std::size_t>(s) >= model_.scenes.size())
         fail("default scene " + std::to_string(s) + " does not exist");
-      return model_.scenes[static_cast<std::size_t>(s)].nodes;
+      const std::string scene = "scene " + std::to_string(s);
+      const std::vector<int>& roots = model_.scenes[static_cast<std::size_t>(s)].nodes;
+      std::vector<bool> listed(model_.nodes.size(), false);
+      for (int r : roots) {
+        node(r, scene);
+        const auto ri = static_cast<std::size_t>(r);
+        if (parent[ri] >= 0)
+          fail(scene + " lists " + node_name(ri) + " as a root, but " + node_name(std::size_t(parent[ri])) +
+               " is its parent (scene nodes must be roots)");
+        if (listed[ri]) fail(scene + " lists " + node_name(ri) + " twice");
+        listed[ri] = true;
+      }
+      return roots;
     }
     // No scenes at all: glTF leaves this to the viewer; show every node nobody parents.
-    std::vector<bool> child(model_.nodes.size(), false);
-    for (const auto& n : model_.nodes)
-      for (int c : n.children)
-        if (c >= 0 && static_cast<std::size_t>(c) < child.size()) child[std::size_t(c)] = true;
     std::vector<int> roots;
-    for (std::size_t i = 0; i < child.size(); ++i)
-      if (!child[i]) roots.push_back(int(i));
+    for (std::size_t i = 0; i < parent.size(); ++i)
+      if (parent[i] < 0) roots.push_back(int(i));
     return roots;
   }
 
@@ -141,12 +191,27 @@ class Walker {
     return false;
   }
 
-  void visit(int index, const glm::dmat4& parent, std::size_t depth) {
+  // Depth-first, children in order, on an explicit stack (check_hierarchy made it a forest).
+  void walk(const std::vector<int>& roots) {
+    struct Pending {
+      int index;
+      glm::dmat4 parent;
+    };
+    std::vector<Pending> stack;
+    for (auto r = roots.rbegin(); r != roots.rend(); ++r) stack.push_back({*r, glm::dmat4(1.0)});
+    while (!stack.empty()) {
+      const Pending top = stack.back();
+      stack.pop_back();
+      const glm::dmat4 world = visit(top.index, top.parent);
+      const std::vector<int>& children = model_.nodes[std::size_t(top.index)].children;
+      for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back({*c, world});
+    }
+  }
+
+  // The node's own content; returns its world matrix for its children.
+  glm::dmat4 visit(int index, const glm::dmat4& parent) {
     const std::string label = "node " + std::to_string(index);
-    const tinygltf::Node& n = node(index, depth == 0 ? std::string("scene") : "a node");
-    if (on_path_[std::size_t(index)]) fail(label + " is its own ancestor (cycle in node tree)");
-    if (depth >= max_node_depth) fail(label + " is nested deeper than 1024 levels");
-    on_path_[std::size_t(index)] = true;
+    const tinygltf::Node& n = model_.nodes[std::size_t(index)];
     const glm::dmat4 world = parent * local_matrix(n, label);
 
     if (n.camera >= 0) {
@@ -170,9 +235,7 @@ class Walker {
         add_primitive(mesh.primitives[p],
                       "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p), world);
     }
-    for (int c : n.children) visit(c, world, depth + 1);
-    // Only cycles are errors; a node reached twice through two parents is drawn twice.
-    on_path_[std::size_t(index)] = false;
+    return world;
   }
 
   std::uint32_t material_index(int m, const std::string& label) {
@@ -234,7 +297,11 @@ class Walker {
     std::vector<glm::dvec3> wnrm(nrm.size());
     for (std::size_t i = 0; i < nrm.size(); ++i) wnrm[i] = normal_matrix * glm::dvec3(nrm[i]);
 
-    for (auto t : triangles_of(prim.mode, idx)) {
+    const std::vector<std::array<std::uint32_t, 3>> tris = triangles_of(prim.mode, idx);
+    if (scene_.triangles.size() + tris.size() > kMaxTriangles)
+      fail(label + " brings the scene to " + std::to_string(scene_.triangles.size() + tris.size()) +
+           " triangles, more than the limit of " + std::to_string(kMaxTriangles) + " (see README \"Limits\")");
+    for (auto t : tris) {
       if (flip) std::swap(t[1], t[2]);
       const glm::vec3 &a = wpos[t[0]], &b = wpos[t[1]], &c = wpos[t[2]];
       if (!with_normals_) {
@@ -270,20 +337,19 @@ class Walker {
     // Dropped triangles are reported through Scene's counters, which apps/ print; a warning
     // here would say it twice.
     if (scene_.materials.empty()) scene_.materials.push_back(default_material());
+    // Triangles that were all dropped still make a scene: its picture is the background, as in
+    // other renderers. A file with no triangles at all is more likely the wrong file.
+    const std::size_t dropped = scene_.dropped_degenerate + scene_.dropped_nonfinite;
+    if (scene_.triangles.empty() && dropped == 0) fail("no triangles in the scene");
     if (scene_.triangles.empty())
-      fail("no triangles in the scene" +
-           (scene_.dropped_degenerate + scene_.dropped_nonfinite > 0
-                ? " (all " +
-                      std::to_string(scene_.dropped_degenerate + scene_.dropped_nonfinite) +
-                      " were zero-area or non-finite)"
-                : std::string()));
+      scene_.warnings.push_back("all " + std::to_string(dropped) +
+                                " triangles are zero-area or non-finite: the image shows only the background");
   }
 
   const tinygltf::Model& model_;
   Scene& scene_;
   bool with_normals_ = false;
   int default_material_ = -1;
-  std::vector<bool> on_path_;
   std::array<std::size_t, 4> skipped_modes_{};
   std::size_t skipped_no_position_ = 0;
   std::size_t textured_materials_ = 0;

@@ -7,10 +7,10 @@
 
 namespace raio {
 
-Scene load_scene_spec(const std::string& spec) {
+Scene load_scene_spec(const std::string& spec, const GltfOptions& gltf) {
   if (is_builtin_scene(spec)) return load_builtin_scene(spec);
   if (is_generated_scene(spec)) return generate_scene(spec);
-  return load_gltf_file(spec);
+  return load_gltf_file(spec, gltf);
 }
 
 }  // namespace raio

@@ -3,10 +3,12 @@
 #pragma once
 #include <string>
 
+#include "engine/gltf_loader.h"
 #include "engine/scene.h"
 
 namespace raio {
 inline constexpr const char* kDefaultScene = "paper:f9";
 // Throws raio::Error naming the spec or file and the problem.
-Scene load_scene_spec(const std::string& spec);
+// gltf: how a file's buffer URIs may resolve (--allow-external-uris).
+Scene load_scene_spec(const std::string& spec, const GltfOptions& gltf = {});
 }  // namespace raio

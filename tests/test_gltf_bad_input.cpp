@@ -196,12 +196,7 @@ TEST_F(BadInput, NoTrianglesAfterLoading) {
   expect_error(w, "points_only.gltf", "no triangles");
 }
 
-TEST_F(BadInput, OnlyDegenerateTriangles) {
-  GltfWriter w;
-  int pos = w.add_vec3({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}});
-  w.add_node({{"mesh", w.add_mesh(json::array({GltfWriter::primitive(pos)}))}});
-  expect_error(w, "degenerate.gltf", "no triangles");
-}
+// A file whose triangles are all degenerate loads with a warning (test_gltf_hostile.cpp).
 
 TEST_F(BadInput, NodeCycle) {
   GltfWriter w = triangle_file();

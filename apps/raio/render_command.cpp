@@ -28,6 +28,7 @@ struct RenderOptions {
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
   bool quiet = false;
+  bool allow_external_uris = false;
 };
 
 std::string stage_summary(const FrameStats& s) {
@@ -61,7 +62,7 @@ void run(const RenderOptions& o) {
   // Everything that can fail cheaply fails before the render starts.
   check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
-  Scene scene = load_scene_spec(o.scene);
+  Scene scene = load_scene_spec(o.scene, GltfOptions{o.allow_external_uris});
   if (!o.quiet)
     for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
   if (!o.quiet && (scene.dropped_degenerate || scene.dropped_nonfinite))
@@ -138,6 +139,8 @@ void add_render_command(CLI::App& app) {
       ->default_str("text")
       ->check(CLI::IsMember({"text", "dot", ""}));
   cmd->add_flag("-q,--quiet", o->quiet, "No progress, notes or summary");
+  cmd->add_flag("--allow-external-uris", o->allow_external_uris,
+                "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
   cmd->callback([o] { run(*o); });
 }
 
