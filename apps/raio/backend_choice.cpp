@@ -31,9 +31,9 @@ bool hardware(const vk::DeviceInfo& d) { return (d.type == "discrete" || d.type 
 
 }  // namespace
 
-DeviceSet make_devices(const BackendRequest& req) {
+DevicePlan plan_devices(const BackendRequest& req) {
   const std::vector<DeviceRequest> list = parse_device_list(req.backend);
-  DeviceSet out;
+  DevicePlan out;
   std::vector<std::uint32_t> vulkan;  // device indices, in list order
   bool cpu = false;
 #ifdef RAIO_HAS_VULKAN
@@ -86,8 +86,8 @@ DeviceSet make_devices(const BackendRequest& req) {
             throw Error("--backend", "'" + r.text + "': " + why);
           }
         }
-        for (std::size_t k = 0; k < vulkan.size(); ++k)
-          if (vulkan[k] == index)
+        for (std::uint32_t k : vulkan)
+          if (k == index)
             throw Error("--backend", "'" + req.backend + "' names Vulkan device " + std::to_string(index) + " (" +
                                          devices()[index].name + ") twice");
         vulkan.push_back(index);
@@ -98,10 +98,29 @@ DeviceSet make_devices(const BackendRequest& req) {
       }
     }
   }
-  if (cpu) out.devices.push_back(make_cpu(req));
+  if (cpu) out.ids.push_back("cpu");
+  for (std::uint32_t index : vulkan) out.ids.push_back("vulkan:" + std::to_string(index));
+  return out;
+}
+
+std::unique_ptr<Backend> make_device(const std::string& id, const BackendRequest& req,
+                                     [[maybe_unused]] const std::shared_ptr<vk::Context>& shared) {
+  if (id == "cpu") return make_cpu(req);
 #ifdef RAIO_HAS_VULKAN
-  for (std::uint32_t index : vulkan) out.devices.push_back(vk::make_vulkan_backend(vk::vulkan_options(std::to_string(index), req.validation)));
+  if (id.rfind("vulkan:", 0) == 0) {
+    vk::VulkanOptions o = vk::vulkan_options(id.substr(7), req.validation);
+    if (shared && std::to_string(shared->info().index) == o.device) o.context = shared;
+    return vk::make_vulkan_backend(o);
+  }
 #endif
+  throw Error("--backend", "no device '" + id + "'");
+}
+
+DeviceSet make_devices(const BackendRequest& req) {
+  const DevicePlan plan = plan_devices(req);
+  DeviceSet out;
+  out.reason = plan.reason;
+  for (const std::string& id : plan.ids) out.devices.push_back(make_device(id, req));
   return out;
 }
 

@@ -9,6 +9,10 @@
 #include "engine/backend.h"
 #include "engine/tile_scheduler.h"
 
+namespace raio::vk {
+class Context;
+}
+
 namespace raio::app {
 
 struct BackendRequest {
@@ -19,14 +23,25 @@ struct BackendRequest {
   bool validation = false;
 };
 
+// The devices a list names, by Backend::id ("cpu", "vulkan:0"), the CPU first. Throws
+// raio::Error("--backend", ...) naming the item that cannot be resolved: unknown or empty
+// items, a Vulkan index or name that matches no device, one device named twice.
+struct DevicePlan {
+  std::vector<std::string> ids;
+  std::string reason;  // why auto chose them; empty when asked for explicitly
+};
+DevicePlan plan_devices(const BackendRequest& request);
+
+// One device of a plan. shared: a Vulkan context to render on when it is that device (the
+// preview's presenter); may be null.
+std::unique_ptr<Backend> make_device(const std::string& id, const BackendRequest& request,
+                                     const std::shared_ptr<vk::Context>& shared = {});
+
 struct DeviceSet {
   std::vector<std::unique_ptr<Backend>> devices;
-  std::string reason;  // why auto chose them; empty when asked for explicitly
+  std::string reason;
   std::vector<Backend*> pointers() const;
 };
-
-// Throws raio::Error("--backend", ...) naming the item that cannot be made: unknown or empty
-// items, a Vulkan index or name that matches no device, one device named twice.
 DeviceSet make_devices(const BackendRequest& request);
 
 struct BackendChoice {
