@@ -63,6 +63,9 @@ class Backend {
   // True when the device's film is the host film itself (resolve and upload are no-ops).
   virtual bool film_in_host_memory() const { return false; }
   virtual void load_scene(const PreparedScene& scene) = 0;
+  // False while the device is still getting ready for the frame begun last (compiling its
+  // kernels): render_tiles would wait, so the scheduler gives its tiles to the others meanwhile.
+  virtual bool ready() const { return true; }
 
   // A film of zeros for setup.host->region on the device; the graph and parameters hold
   // until the next begin_frame.

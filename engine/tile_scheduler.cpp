@@ -219,12 +219,36 @@ class TileScheduler::Run {
 
   std::size_t cap_of(std::size_t d) const { return s_.slots_[d].capacity; }
 
+  // True when d, not the fastest live device, would still be busy with a tile of `pixels`
+  // after the live devices together could have finished all the work not yet taken: it sits
+  // the rest of the frame out, so the last tiles go to the faster ones and no fast device
+  // waits for a slow one's big tile. (Its minimum tile keeps it from shrinking tiles until
+  // their fixed cost dominates; this rule stops it instead.) Under the lock.
+  bool better_left(std::size_t d, std::size_t pixels) const {
+    const Slot& me = s_.slots_[d];
+    double sum = 0.0, fastest = 0.0;
+    for (const Slot& sl : s_.slots_) {
+      if (sl.failed) continue;
+      if (sl.rate <= 0.0) return false;  // speeds not known yet
+      sum += sl.rate;
+      fastest = std::max(fastest, sl.rate);
+    }
+    if (me.rate >= fastest) return false;
+    std::size_t remaining = 0;
+    for (const TilePool& p : pools_) remaining += p.pixels();
+    const double mine = double(std::min(pixels, remaining)) * samples_ / me.rate;
+    const double together = double(remaining) * samples_ / sum;
+    return mine > together;
+  }
+
   // The next tile for d, and the device whose film held its sums. Under the lock.
   bool take(std::size_t d, PixelRect& t, std::size_t& from) {
     const std::size_t cap = cap_of(d);
     if (pools_.size() == 1) {
       if (pools_[0].empty()) return false;
-      t = pools_[0].take_front(guided_target(d), cap);
+      const std::size_t target = guided_target(d);
+      if (better_left(d, target)) return false;
+      t = pools_[0].take_front(target, cap);
       from = d;
       return true;
     }
@@ -239,7 +263,9 @@ class TileScheduler::Run {
       if (v != d && !pools_[v].empty() && (victim == pools_.size() || pools_[v].pixels() > pools_[victim].pixels()))
         victim = v;
     if (victim == pools_.size()) return false;
-    t = pools_[victim].take_back(guided_target(d), cap);
+    const std::size_t target = guided_target(d);
+    if (better_left(d, target)) return false;
+    t = pools_[victim].take_back(target, cap);
     from = victim;
     return true;
   }
@@ -362,6 +388,13 @@ class TileScheduler::Run {
     };
     std::unique_lock<std::mutex> lk(m_);
     while (!me.failed) {
+      if (!b.ready() && s_.alive() > 1 && mine.empty()) {
+        // Still compiling its kernels: the others take the tiles meanwhile, and if they finish
+        // the frame first this device sits it out rather than hold it up.
+        if (pending_ == 0) break;
+        cv_.wait_for(lk, std::chrono::milliseconds(2));
+        continue;
+      }
       PixelRect t;
       std::size_t from = d;
       if (take(d, t, from)) {

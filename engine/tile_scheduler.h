@@ -6,7 +6,9 @@
 // Balancing (docs/hybrid.md has the measurements behind the default):
 //  - guided: one shared queue; a device takes about half its speed-weighted share of what is
 //    left (at least its minimum tile, at most its preferred one), so tiles shrink towards the
-//    end of the frame and the last ones are small on every device.
+//    end of the frame; a device slower than the fastest stops taking tiles once its next one
+//    would outlast the time all of them together need for what is left, so the last tiles go
+//    to the fast device.
 //  - slabs: Cycles' work balancer: the region is cut into one band per device in proportion
 //    to the speeds measured so far; a device that runs out steals (guided-sized pieces) from
 //    the end of the band with the most work left.

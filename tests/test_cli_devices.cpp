@@ -109,10 +109,13 @@ TEST(CliDevices, HybridFrameIsTheSingleDeviceFrame) {
 }
 
 TEST(CliDevices, AFailingDeviceIsOneWarningAndTheSameImage) {
-  // Big enough that neither device can finish the frame before the other has taken a tile.
-  const std::string kFrame = "render paper:f9 --width 256 --height 192 --spp 2 --threads 1 ";
+  // Big enough that neither device can finish the frame before the other has taken a tile: the
+  // Vulkan device joins once its kernels are compiled (a Vulkan-only render first fills Mesa's
+  // shader cache, so that takes tens of ms against the CPU's ~100 ms for the frame).
+  const std::string kFrame = "render paper:f9 --width 768 --height 576 --spp 2 --threads 1 ";
   const fs::path dir = raio::test::temp_dir("cli-devices-fault");
   const fs::path one = dir / "cpu.png", out = dir / "fault.png";
+  ASSERT_EQ(run_raio(kFrame + "--backend vulkan -q -o " + out.string()).exit_code, 0);
   ASSERT_EQ(run_raio(kFrame + "--backend cpu -q -o " + one.string()).exit_code, 0);
   for (const char* fault : {"vulkan:0@0", "vulkan:0@resolve", "cpu@0"}) {
     fs::remove(out);

@@ -394,3 +394,56 @@ TEST(Hybrid, AFailureBetweenSamplesKeepsTheSums) {
 
 }  // namespace
 }  // namespace raio
+
+namespace raio {
+namespace {
+
+// A device whose film holds fewer pixels than the region: the renderer cuts the region into
+// bands of rows that fit, one begin/render/resolve each, and the image is the same.
+class SmallFilm final : public Backend {
+ public:
+  SmallFilm(Backend& inner, std::size_t film) : inner_(inner), film_(film) {}
+  std::string name() const override { return inner_.name(); }
+  std::string id() const override { return inner_.id(); }
+  std::string device() const override { return inner_.device(); }
+  TileLimits tile_limits(std::uint32_t l) const override {
+    TileLimits t = inner_.tile_limits(l);
+    t.max_film_pixels = film_;
+    return t;
+  }
+  bool film_in_host_memory() const override { return inner_.film_in_host_memory(); }
+  void load_scene(const PreparedScene& s) override { inner_.load_scene(s); }
+  void begin_frame(const FrameSetup& s) override {
+    EXPECT_LE(s.host->region.pixels(), film_);
+    ++frames;
+    inner_.begin_frame(s);
+  }
+  void render_tiles(std::span<const PixelRect> t, std::uint32_t f, std::uint32_t n, std::vector<PassTime>& p,
+                    const std::function<void(std::uint64_t)>& w) override {
+    inner_.render_tiles(t, f, n, p, w);
+  }
+  void resolve(std::span<const PixelRect> t) override { inner_.resolve(t); }
+  void upload(std::span<const PixelRect> t) override { inner_.upload(t); }
+  Transfers transfers() const override { return inner_.transfers(); }
+  int frames = 0;
+
+ private:
+  Backend& inner_;
+  std::size_t film_;
+};
+
+TEST(Hybrid, ARegionLargerThanAFilmIsRenderedInBands) {
+  Devices d;
+  const Scene scene = mirror_f9();
+  const RenderSettings rs = settings(60, 40, 2);
+  const RenderResult want = on(scene, rs, {d.cpu.get()});
+  SmallFilm vk(*d.vk, 700);  // 11 rows of 60 pixels
+  SchedulerOptions o;
+  o.random_deal = 9;
+  const RenderResult got = on(scene, rs, {d.cpu.get(), &vk}, o);
+  EXPECT_TRUE(same_bits(want, got));
+  EXPECT_EQ(vk.frames, 4);  // 40 rows in bands of 11
+}
+
+}  // namespace
+}  // namespace raio

@@ -30,6 +30,11 @@ DeviceProfile cpu_simd() {
   p.texel_reads = true;
   p.dispatch_ranges = lavapipe_threads();
   p.preferred_tile_pixels = std::size_t(1) << 17;
+  // A tile costs ~2 ms beyond its pixels here (five to nine dispatches, each a wake-up of the
+  // thread pool and a full flush at its timestamp; at 1 thread, 128 Ki-pixel tiles took 289 ms
+  // of passes for a 1024x1024 F9 frame, 4 Ki-pixel ones 697 ms): below 32 Ki pixels that is
+  // more than a fifth of the tile (docs/hybrid.md).
+  p.min_tile_pixels = std::size_t(1) << 15;
   return p;
 }
 

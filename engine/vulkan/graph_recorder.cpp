@@ -73,6 +73,24 @@ VkAccessFlags access_flags(Access a) {
   return 0;
 }
 
+namespace {
+SpecKey key_of(const FrameGraph& g, PassId pid, std::uint32_t spec_flags, std::uint32_t light_count) {
+  const Use* out_queue = g.use_at(pid, gpu::RAIO_BIND_RAYS_OUT);
+  return {kernel_name(g.pass(pid).kernel), spec_flags, light_count, out_queue && writes(out_queue->access)};
+}
+}  // namespace
+
+std::vector<SpecKey> pipeline_keys(const RenderGraph& rg, std::uint32_t spec_flags, std::uint32_t light_count) {
+  std::vector<SpecKey> out;
+  for (PassId pid : rg.graph.order()) {
+    const SpecKey k = key_of(rg.graph, pid, spec_flags, light_count);
+    bool seen = false;
+    for (const SpecKey& o : out) seen = seen || !(o < k || k < o);
+    if (!seen) out.push_back(k);
+  }
+  return out;
+}
+
 std::uint32_t stamps_needed(const RenderGraph& rg, std::uint32_t samples) {
   return 1 + samples * static_cast<std::uint32_t>(rg.graph.order().size());
 }
@@ -115,12 +133,9 @@ RecordedTile record_graph(const RecordTarget& t, const RenderGraph& rg, const gp
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, t.pipelines->layout(), 0, 1, &bound, 0, nullptr);
       }
       const Use* aov = g.use_at(pid, gpu::RAIO_BIND_AOV);
-      const Use* out_queue = g.use_at(pid, gpu::RAIO_BIND_RAYS_OUT);
       push.pass = {p.bounce, aov && writes(aov->access) ? 1u : 0u,
                    row_pairs / std::max<std::uint32_t>(t.dispatch_ranges, 1), 0u};
-      const bool has_output = out_queue && writes(out_queue->access);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                        t.pipelines->get({kernel_name(p.kernel), t.spec_flags, fp.light_count, has_output}));
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, t.pipelines->get(key_of(g, pid, t.spec_flags, fp.light_count)));
       vkCmdPushConstants(cmd, t.pipelines->layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
       switch (p.dispatch) {
         case Dispatch::tile_pixels: vkCmdDispatch(cmd, groups, 1, 1); break;

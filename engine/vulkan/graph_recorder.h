@@ -40,6 +40,10 @@ std::uint32_t stamps_needed(const RenderGraph& rg, std::uint32_t samples);
 RecordedTile record_graph(const RecordTarget& t, const RenderGraph& rg, const gpu::FrameParams& fp,
                           std::uint32_t samples);
 
+// The pipelines record_graph binds for this graph (to compile them ahead of the first tile).
+struct SpecKey;
+std::vector<SpecKey> pipeline_keys(const RenderGraph& rg, std::uint32_t spec_flags, std::uint32_t light_count);
+
 // Vulkan access of a declared use (the recorder's barriers, the backend's buffer usages).
 VkAccessFlags access_flags(Access a);
 

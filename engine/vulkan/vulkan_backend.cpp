@@ -1,7 +1,9 @@
 #include "vulkan_backend.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <future>
 #include <limits>
 #include <map>
 #include <tuple>
@@ -32,8 +34,6 @@ constexpr std::size_t kPixelBytes = 2 * sizeof(gpu::RayItem) + sizeof(gpu::HitIt
 constexpr std::size_t kFilmPixelBytes = sizeof(glm::vec4) + sizeof(gpu::AovItem);
 // Samples per submit: bounds the timestamp pool and keeps 32-bit device totals from wrapping.
 constexpr std::uint32_t kMaxSamplesPerSubmit = 64;
-// Below this a tile's fixed costs (a submit, a fence, ~8 dispatches) outweigh its work.
-constexpr std::size_t kMinTilePixels = std::size_t(1) << 12;
 
 struct SceneBuffers {
   Buffer triangles, nodes, normals, materials, lights;
@@ -76,6 +76,10 @@ class VulkanBackend final : public Backend {
   }
 
   ~VulkanBackend() override {
+    try {
+      wait_ready();
+    } catch (...) {  // a failed compile is reported by render_tiles, not by the destructor
+    }
     vkDeviceWaitIdle(ctx_->device());
     if (dpool_) vkDestroyDescriptorPool(ctx_->device(), dpool_, nullptr);
   }
@@ -91,7 +95,7 @@ class VulkanBackend final : public Backend {
     TileLimits t;
     t.max_pixels = max_tile_pixels(light_count);
     t.preferred_pixels = std::min(t.max_pixels, profile_.preferred_tile_pixels);
-    t.min_pixels = std::min(t.max_pixels, kMinTilePixels);
+    t.min_pixels = std::min(t.max_pixels, profile_.min_tile_pixels);
     const std::size_t range = ctx_->limits().maxStorageBufferRange;
     std::size_t film = range / sizeof(gpu::AovItem);  // AOVs are the largest per-pixel record
     film = std::min<std::size_t>(film, ctx_->limits().maxTexelBufferElements);  // the film's texel view
@@ -151,6 +155,7 @@ class VulkanBackend final : public Backend {
       throw Error("vulkan", "tiles of " + std::to_string(tile) + " pixels exceed the device limit of " +
                                 std::to_string(limits.max_pixels));
     setup_ = setup;
+    wait_ready();
     vkDeviceWaitIdle(ctx_->device());
     make_transients(g);
     film_.ensure(*ctx_, film_pixels, g.buffer_at(gpu::RAIO_BIND_AOV) != kNoBuffer);
@@ -159,10 +164,22 @@ class VulkanBackend final : public Backend {
     std::memcpy(camera_.mapped(), &setup.camera, sizeof setup.camera);
     transfers_.to_device += sizeof setup.camera;
     slot_.run(*ctx_, [&](VkCommandBuffer cmd) { film_.clear(cmd); });
+    // The frame's pipelines compile (a JIT on lavapipe: tens to hundreds of ms per kernel when
+    // Mesa's shader cache is cold) on a thread of their own; the scheduler gives this device
+    // tiles once ready() says they are built, so the other devices never wait for them.
+    const std::vector<SpecKey> keys = pipeline_keys(rg, spec_flags(rg, setup.fp), setup.fp.light_count);
+    warmup_ = std::async(std::launch::async, [this, keys] {
+      for (const SpecKey& k : keys) pipelines_.get(k);
+    });
+  }
+
+  bool ready() const override {
+    return !warmup_.valid() || warmup_.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
   }
 
   void render_tiles(std::span<const PixelRect> tiles, std::uint32_t first_sample, std::uint32_t samples,
                     std::vector<PassTime>& timings, const std::function<void(std::uint64_t)>& on_work) override {
+    wait_ready();
     const RenderGraph& rg = *setup_.graph;
     const FrameGraph& g = rg.graph;
     const std::size_t capacity = tile_capacity(rg);
@@ -217,6 +234,11 @@ class VulkanBackend final : public Backend {
   Transfers transfers() const override { return transfers_; }
 
  private:
+  // Joins the pipeline compile of the frame begun last; rethrows its error.
+  void wait_ready() {
+    if (warmup_.valid()) warmup_.get();
+  }
+
   std::size_t max_tile_pixels(std::uint32_t light_count) const {
     const std::size_t range = ctx_->limits().maxStorageBufferRange;
     const std::size_t lights = std::max<std::uint32_t>(light_count, 1);
@@ -473,6 +495,7 @@ class VulkanBackend final : public Backend {
   DeviceFilm film_;
   FrameSetup setup_;
   Transfers transfers_;
+  mutable std::future<void> warmup_;  // the frame's pipeline compile
 };
 
 }  // namespace
