@@ -204,7 +204,7 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<PixelRect> bands = bands_of(region, devices.max_region_pixels(lights));
   std::vector<RenderRun> runs;
-  HostFilm host;
+  HostFilm& host = devices.host_film();
   const float inv = 1.0f / float(s.spp);
   std::size_t done = 0;
   for (const PixelRect& band : bands) {

@@ -118,6 +118,10 @@ class TileScheduler {
   // Measured speed of device i, pixel-samples per ms (0 before its first tile).
   double rate(std::size_t i) const { return slots_[i].rate; }
 
+  // A host film kept across frames for the caller (the renderer), so a frame of the same size
+  // reuses its memory instead of faulting 16 bytes per pixel in again.
+  HostFilm& host_film() { return film_; }
+
  private:
   struct Slot {
     Backend* backend = nullptr;
@@ -142,6 +146,7 @@ class TileScheduler {
   // The tiling of the last render() since begin() and who holds each tile's sums; empty
   // before the first call.
   std::vector<Owned> owned_;
+  HostFilm film_;
 };
 
 }  // namespace raio
