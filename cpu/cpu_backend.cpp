@@ -57,7 +57,17 @@ class CpuBackend final : public Backend {
     view_.normals = scene_.normals.empty() ? nullptr : scene_.normals.data();
     view_.materials = scene_.materials.data();
     view_.lights = scene_.lights.empty() ? nullptr : scene_.lights.data();
-    accel_ = build_cpu_accel(scene_);
+    auto or_null = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+    view_.texel_pool = or_null(scene_.textures.words);
+    view_.texture_refs = or_null(scene_.textures.refs);
+    view_.shading_materials = or_null(scene_.shading_materials);
+    view_.uvs = or_null(scene_.uvs);
+    view_.colors = or_null(scene_.colors);
+    view_.tangents = or_null(scene_.tangents);
+    view_.sky = scene_.sky;
+    // The wide SIMD traversal (cpu_accel) has no alpha test or back-face filter: scenes with
+    // either run the shared traversal, exactly what the Vulkan kernels run.
+    accel_ = scene_.hit_filter ? CpuAccel{} : build_cpu_accel(scene_);
   }
 
   void render_tile(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples,
@@ -152,7 +162,10 @@ class CpuBackend final : public Backend {
         intersect_batch(accel_, scene, fp, buf.rays[q].data(), buf.hits.data(), buf.count[q]);
         return buf.count[q];
       }
-      case Kernel::shade: return shade(rg, p, fp, target, buf);
+      case Kernel::shade:
+        // The per-hit material evaluation is decided once per pass, not per item.
+        return (fp.flags & gpu::RAIO_FLAG_SHADING_INPUTS) ? shade<true>(rg, p, fp, cam, target, buf)
+                                                          : shade<false>(rg, p, fp, cam, target, buf);
       case Kernel::occlude: {
         const int q = queue_of(rg, p.items_from);
         const std::size_t slots = buf.count[q] * fp.light_count;
@@ -168,8 +181,9 @@ class CpuBackend final : public Backend {
     return 0;
   }
 
-  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, TileTarget target,
-                      BatchBuffers& buf) const {
+  template <bool Inputs>
+  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, const gpu::Camera& cam,
+                      TileTarget target, BatchBuffers& buf) const {
     const gpu::SceneView& scene = view_;
     const int q = queue_of(rg, p.items_from);
     int out = -1;
@@ -185,7 +199,8 @@ class CpuBackend final : public Backend {
       const gpu::HitItem& hit = buf.hits[i];
       const std::size_t px = std::size_t(ray.pixel - fp.tile_offset);
       if (hit.prim == gpu::RAIO_NO_HIT) {
-        if (aov && ray.depth == 0) target.aov[px] = gpu::aov_miss();
+        if (aov && gpu::ray_bounce(ray) == 0) target.aov[px] = gpu::aov_miss();
+        if (fp.flags & gpu::RAIO_FLAG_SKY) target.film[px] += glm::vec4(gpu::shade_miss(scene, cam, ray), 0.0f);
         for (std::uint32_t l = 0; l < lights; ++l) {
           gpu::ShadowItem& sh = buf.shadows[i * lights + l];
           sh.tmax = 0.0f;
@@ -194,10 +209,12 @@ class CpuBackend final : public Backend {
         }
         continue;
       }
-      const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+      gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+      if constexpr (Inputs)
+        gpu::apply_shading_inputs(scene, fp.flags, cam, ray, hit, scene.triangles[hit.prim], s);
       target.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
       for (std::uint32_t l = 0; l < lights; ++l) buf.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-      if (aov && ray.depth == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
+      if (aov && gpu::ray_bounce(ray) == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
       if (out >= 0) {
         gpu::RayItem r2;
         if (gpu::reflection_item(scene, fp, ray, s, r2)) buf.rays[out][next++] = r2;

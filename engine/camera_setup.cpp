@@ -34,6 +34,15 @@ gpu::Camera make_camera(const CameraDesc& d, std::uint32_t width, std::uint32_t 
   c.p0 = centre - right * half_w + up * half_h;
   c.du = right * (2.0f * half_w / float(width));
   c.dv = -up * (2.0f * half_h / float(height));
+  // The pixel's ray cone (texture LOD): an orthographic pixel is a beam of its own width, a
+  // pinhole's spreads by the pixel's angle (one pixel of the image plane at distance 1).
+  if (c.projection == gpu::RAIO_CAMERA_ORTHOGRAPHIC) {
+    c.cone_width = 2.0f * half_h / float(height);
+    c.cone_spread = 0.0f;
+  } else {
+    c.cone_width = 0.0f;
+    c.cone_spread = 2.0f * half_h / float(height);
+  }
   return c;
 }
 

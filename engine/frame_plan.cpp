@@ -47,6 +47,24 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
   std::vector<BufferId> geometry = {rg.triangles};
   if (o.bvh) geometry.push_back(rg.nodes);
 
+  // Textures and the per-triangle inputs of materials that vary: what shade reads besides the
+  // material table, and what an alpha test in intersect/occlude reads too.
+  std::vector<BufferId> inputs;
+  auto scene_buffer = [&](const char* name, std::size_t bytes, std::size_t count) {
+    const BufferId id = g.add_buffer({name, bytes, count, Lifetime::persistent, false});
+    inputs.push_back(id);
+    return id;
+  };
+  if (o.texel_words > 0) rg.texel_pool = scene_buffer("texel_pool", 4, o.texel_words);
+  if (o.texture_refs > 0) rg.texture_refs = scene_buffer("texture_refs", sizeof(gpu::TextureRef), o.texture_refs);
+  if (o.shading_materials > 0) {
+    rg.shading_materials = scene_buffer("shading_materials", sizeof(gpu::ShadingMaterial), o.shading_materials);
+    rg.uvs = scene_buffer("uvs", sizeof(gpu::TriangleUVs), o.triangles);
+    if (o.colors) rg.colors = scene_buffer("colors", sizeof(gpu::TriangleColors), o.triangles);
+    if (o.tangents) rg.tangents = scene_buffer("tangents", sizeof(gpu::TriangleTangents), o.triangles);
+  }
+  if (o.hit_filter) geometry.insert(geometry.end(), inputs.begin(), inputs.end());
+
   g.add_pass({"raygen", "raygen", Kernel::raygen, {}, {rg.rays[0]}});
   for (std::uint32_t b = 0; b <= o.bounces; ++b) {
     const std::string sfx = "." + std::to_string(b);
@@ -59,6 +77,7 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
 
     PassDecl shade{"shade" + sfx, "shade", Kernel::shade, {rg.triangles, rg.materials}, {rg.film}, in, b};
     if (o.normals) shade.reads.push_back(rg.normals);
+    shade.reads.insert(shade.reads.end(), inputs.begin(), inputs.end());
     if (o.light_count > 0) shade.reads.push_back(rg.lights);
     shade.reads.push_back(in);
     shade.reads.push_back(rg.hits);

@@ -27,6 +27,12 @@ struct FramePlanOptions {
   std::size_t triangles = 0;
   std::size_t nodes = 0;
   std::size_t materials = 0;
+  // Shading inputs (textures, vertex colours, cut-outs): read by shade, and by intersect and
+  // occlude when hit_filter (alpha-tested triangles).
+  std::size_t texel_words = 0;        // texel pool, 32-bit words (0: none)
+  std::size_t texture_refs = 0;
+  std::size_t shading_materials = 0;  // 0: no per-triangle uvs/colours/tangents either
+  bool colors = false, tangents = false, hit_filter = false;
 };
 
 // Buffer ids of the standard graph, kNoBuffer where the frame has no such buffer.
@@ -43,6 +49,9 @@ struct RenderGraph {
   BufferId rays[2] = {kNoBuffer, kNoBuffer};  // ping-pong ray queues (counted)
   BufferId hits = kNoBuffer;
   BufferId shadows = kNoBuffer;  // light_count slots per ray
+  // Shading-input scene buffers (kNoBuffer when the scene has none).
+  BufferId texel_pool = kNoBuffer, texture_refs = kNoBuffer, shading_materials = kNoBuffer;
+  BufferId uvs = kNoBuffer, colors = kNoBuffer, tangents = kNoBuffer;
 };
 
 // Builds and compiles the graph.

@@ -1,6 +1,7 @@
 // Reads glTF accessors into plain arrays. tinygltf parses the JSON but checks no offsets, so
 // every byte range is checked here before it is read: a bad file must give an error, never a
 // read past a buffer.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -194,6 +195,75 @@ std::vector<glm::vec3> read_vec3_float(const tinygltf::Model& model, int index,
   read_elements(model, acc, 12, label, out, [](const unsigned char* p) {
     glm::vec3 v;
     std::memcpy(&v[0], p, 12);
+    return v;
+  });
+  return out;
+}
+
+namespace {
+
+int type_components(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    default: return 0;
+  }
+}
+
+// glTF 2.0 section 3.11: normalized integers map to [0, 1] or [-1, 1] (signed: max(c / M, -1)).
+float decode_component(const unsigned char* p, int ctype, bool normalized) {
+  switch (ctype) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const auto v = static_cast<std::int8_t>(*p);
+      return normalized ? std::max(float(v) / 127.0f, -1.0f) : float(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? float(*p) / 255.0f : float(*p);
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(float(v) / 32767.0f, -1.0f) : float(v);
+    }
+    default: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? float(v) / 65535.0f : float(v);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<glm::vec4> read_attribute(const tinygltf::Model& model, int index, const std::string& what,
+                                      int components, bool or_four, bool quantized_ok) {
+  const std::string label = what + " accessor " + std::to_string(index);
+  const tinygltf::Accessor& acc = get_accessor(model, index, label);
+  const int n = type_components(acc.type);
+  if (n != components && !(or_four && n == 4))
+    fail(label + " has " + (n ? std::to_string(n) + " components" : std::string("an unknown type")) + "; " + what +
+         " needs " + std::to_string(components) + (or_four ? " or 4" : ""));
+  const int ct = acc.componentType;
+  const bool small_int = ct == TINYGLTF_COMPONENT_TYPE_BYTE || ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                         ct == TINYGLTF_COMPONENT_TYPE_SHORT || ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  if (ct != TINYGLTF_COMPONENT_TYPE_FLOAT && !(small_int && quantized_ok))
+    fail(label + " has component type " + component_name(ct) + (acc.normalized ? " (normalized)" : "") + "; " + what +
+         (quantized_ok ? " must be FLOAT, BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
+                       : " must be FLOAT (quantized types need KHR_mesh_quantization)"));
+  if (ct == TINYGLTF_COMPONENT_TYPE_FLOAT && acc.normalized) fail(label + " is FLOAT and normalized, which glTF forbids");
+  const std::size_t csize = component_size(ct);
+  const std::size_t elem = csize * std::size_t(n);
+  check_count(model, acc, elem, label);
+  std::vector<glm::vec4> out(acc.count, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  const bool norm = acc.normalized;
+  read_elements(model, acc, elem, label, out, [&](const unsigned char* p) {
+    glm::vec4 v(0.0f, 0.0f, 0.0f, 1.0f);
+    for (int c = 0; c < n; ++c) v[c] = decode_component(p + std::size_t(c) * csize, ct, norm);
     return v;
   });
   return out;

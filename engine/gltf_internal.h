@@ -4,7 +4,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <stdexcept>
+#include <tuple>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,6 +15,7 @@
 #include <tiny_gltf.h>
 
 #include "scene.h"
+#include "texture_pool.h"
 
 namespace raio::gltf {
 
@@ -38,8 +41,15 @@ struct BufferRef {
   std::string uri;            // empty for data URIs (they can be megabytes)
   std::uint64_t byte_length = 0;
 };
+struct ImageRef {
+  int index = 0;
+  std::string uri;  // external files only (data URIs are decoded by tinygltf)
+};
 struct JsonFacts {
   std::vector<BufferRef> buffers;
+  std::vector<ImageRef> images;
+  std::vector<std::string> extensions_required;
+  std::vector<std::string> extensions_used;
 };
 JsonFacts scan_json(std::string_view text);
 
@@ -60,6 +70,11 @@ std::filesystem::path resolve_buffer_uri(const BufferRef& buffer, const std::fil
 // tinygltf_base is the base_dir string handed to tinygltf.
 void grant_buffers(const JsonFacts& facts, const std::filesystem::path& base_dir,
                    const std::string& tinygltf_base, bool glb, bool allow_external, FileGrant& grant);
+// Image files: each external image URI is resolved like a buffer's (inside base_dir unless
+// allow_external, a regular file, at most kMaxImageFileBytes); those that pass are granted,
+// the others become one warning each (the material keeps its factor).
+void grant_images(const JsonFacts& facts, const std::filesystem::path& base_dir, const std::string& tinygltf_base,
+                  bool allow_external, FileGrant& grant, std::vector<std::string>& warnings);
 // tinygltf file-system callbacks that read only what grant holds.
 tinygltf::FsCallbacks granted_fs(FileGrant& grant);
 
@@ -68,17 +83,71 @@ tinygltf::FsCallbacks granted_fs(FileGrant& grant);
 std::vector<glm::vec3> read_vec3_float(const tinygltf::Model& model, int accessor,
                                        const std::string& what);
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int accessor);
+// Any vertex attribute as vec4s: FLOAT, or (KHR_mesh_quantization, COLOR_0 and TEXCOORD_n in
+// core glTF) BYTE/UNSIGNED_BYTE/SHORT/UNSIGNED_SHORT, normalized or not, per glTF 2.0
+// section 3.11's decoding. components: what the accessor's type must hold (2, 3, or 3 or 4
+// when `or_four`); missing components are 0 (w: 1).
+std::vector<glm::vec4> read_attribute(const tinygltf::Model& model, int accessor, const std::string& what,
+                                      int components, bool or_four, bool quantized_ok);
+
+// Texture slot of a material: textureInfo's index, texCoord and KHR_texture_transform.
+struct TextureSlot {
+  int index = -1;
+  int texcoord = 0;
+  const tinygltf::Value* transform = nullptr;
+};
+
+// Images decoded once, pooled once per (image, colour space, mipmapped), a TextureRef per use.
+class TextureBinder {
+ public:
+  TextureBinder(const tinygltf::Model& model, Scene& scene);
+  // The TextureRef index for slot (srgb: a colour texture), or RAIO_NO_TEXTURE after a warning
+  // when its image cannot be used. Fails on an index or sampler that does not exist and on
+  // sampler enums glTF does not define.
+  std::uint32_t bind(const TextureSlot& slot, bool srgb, const std::string& label);
+  bool uses_texcoord1() const { return uses_texcoord1_; }
+
+ private:
+  struct Decoded {
+    bool tried = false, ok = false;
+    Rgba8Image image;
+  };
+  const Rgba8Image* image(int index);
+  std::string image_label(int index) const;
+  void warn_image(int index, const std::string& why);
+  const tinygltf::Model& model_;
+  Scene& scene_;
+  std::vector<Decoded> images_;
+  std::map<std::tuple<int, bool, bool>, PooledImage> pooled_;
+  std::set<int> warned_textures_;
+  bool uses_texcoord1_ = false;
+};
+// tinygltf image callback: keeps the encoded bytes (see gltf_texture.cpp).
+bool keep_encoded_image(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int w, int h,
+                        const unsigned char* bytes, int size, void* user);
 
 // Materials per docs/materials.md. warnings collects notes for the user.
-gpu::Material map_material(const tinygltf::Material& material, int index,
-                           std::vector<std::string>& warnings);
-bool material_uses_textures(const tinygltf::Material& material);
+struct MappedMaterial {
+  gpu::Material phong{};
+  gpu::ShadingMaterial inputs{};  // textures bound through the TextureBinder
+  enum class Alpha { opaque, mask, blend } alpha = Alpha::opaque;
+  bool double_sided = false;
+  bool varies = false;  // some texture bound: evaluated per hit
+};
+MappedMaterial map_material(const tinygltf::Material& material, int index, TextureBinder& textures,
+                            std::vector<std::string>& warnings);
+// Raio's default material (no material named) in the same terms.
+MappedMaterial default_mapped_material();
 
 // Cameras and KHR_lights_punctual lights placed by their node's world matrix.
 CameraDesc map_camera(const tinygltf::Camera& camera, int index, const glm::dmat4& world);
 gpu::Light map_light(const tinygltf::Light& light, int index, const glm::dmat4& world);
 
 // The node walk: fills triangles, normals, materials, cameras and lights of a parsed model.
-void build_scene(const tinygltf::Model& model, Scene& scene);
+struct BuildOptions {
+  int scene = -1;          // GltfOptions::scene
+  bool quantized = false;  // the file uses KHR_mesh_quantization: integer attribute types allowed
+};
+void build_scene(const tinygltf::Model& model, Scene& scene, const BuildOptions& options);
 
 }  // namespace raio::gltf

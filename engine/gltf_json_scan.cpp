@@ -28,7 +28,7 @@ std::string json_one_line(std::string what) {
 }
 
 // Fields that must be JSON unsigned integers, by top-level array (glTF 2.0 schema).
-enum class Field { none, offset, length, stride, count, uri, other };
+enum class Field { none, offset, length, stride, count, uri, image_uri, other };
 
 Field field_of(const std::string& section, const std::string& key) {
   if (section == "accessors") {
@@ -41,6 +41,8 @@ Field field_of(const std::string& section, const std::string& key) {
   } else if (section == "buffers") {
     if (key == "byteLength") return Field::length;
     if (key == "uri") return Field::uri;
+  } else if (section == "images") {
+    if (key == "uri") return Field::image_uri;
   }
   return Field::none;
 }
@@ -48,6 +50,7 @@ Field field_of(const std::string& section, const std::string& key) {
 const char* singular(const std::string& section) {
   if (section == "accessors") return "accessor";
   if (section == "bufferViews") return "bufferView";
+  if (section == "images") return "image";
   return "buffer";
 }
 
@@ -76,7 +79,7 @@ class Scanner {
   bool number_unsigned(json::number_unsigned_t v) {
     const Where w = begin_value();
     if (w.field == Field::none) return true;
-    if (w.field == Field::uri) fail(w.label() + " uri must be a string");
+    if (w.field == Field::uri || w.field == Field::image_uri) fail(w.label() + " uri must be a string");
     if (w.field == Field::count && v > kMaxAccessorElements)
       fail(w.label() + " count " + std::to_string(v) + " is out of range (at most " +
            std::to_string(kMaxAccessorElements) + " elements, see README \"Limits\")");
@@ -89,6 +92,15 @@ class Scanner {
   bool number_float(json::number_float_t, const json::string_t& text) { return scalar(text); }
   bool string(json::string_t& s) {
     const Where w = begin_value();
+    if (frames_.size() == 2 && !frames_[1].object &&
+        (frames_[0].key == "extensionsRequired" || frames_[0].key == "extensionsUsed")) {
+      (frames_[0].key == "extensionsRequired" ? facts_.extensions_required : facts_.extensions_used).push_back(s);
+      return true;
+    }
+    if (w.field == Field::image_uri) {
+      if (s.rfind("data:", 0) != 0) facts_.images.push_back({int(w.index), s});
+      return true;
+    }
     if (w.in_asset && (w.key == "version" || w.key == "minVersion")) {
       (w.key == "version" ? version_ : min_version_) = s;
       (w.key == "version" ? has_version_ : has_min_version_) = true;
@@ -176,7 +188,7 @@ class Scanner {
 
   bool scalar(const std::string& text) {
     const Where w = begin_value();
-    if (w.field == Field::uri) fail(w.label() + " uri must be a string");
+    if (w.field == Field::uri || w.field == Field::image_uri) fail(w.label() + " uri must be a string");
     if (w.field != Field::none) not_unsigned(w, text);
     return true;
   }
@@ -184,6 +196,7 @@ class Scanner {
   bool open(bool object) {
     if (!frames_.empty()) {
       const Where w = begin_value();
+      if (w.field == Field::image_uri) fail(w.label() + " uri must be a string");
       if (w.field != Field::none) not_unsigned(w, object ? "an object" : "an array");
       // Every buffer counts, also one without the fields looked at above.
       if (object && frames_.size() == 2 && !frames_[1].object && frames_[0].key == "buffers")

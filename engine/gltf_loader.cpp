@@ -12,6 +12,8 @@
 #include <iterator>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 #include "error.h"
 #include "gltf_internal.h"
 
@@ -23,7 +25,9 @@ using gltf::fail;
 
 // Extensions whose absence would change the picture; anything else marked required is an
 // error, since ignoring it would render the wrong thing silently.
-constexpr std::array<const char*, 1> supported_required = {"KHR_lights_punctual"};
+constexpr std::array<const char*, 6> supported_required = {
+    "KHR_lights_punctual",         "KHR_mesh_quantization",  "KHR_draco_mesh_compression",
+    "KHR_texture_transform",       "KHR_materials_emissive_strength", "EXT_mesh_gpu_instancing"};
 
 // tinygltf quotes whole data URIs in its messages; a buffer's would be megabytes.
 std::string shorten_data_uris(const std::string& text) {
@@ -63,8 +67,8 @@ std::string one_line(const std::string& raw) {
   return out;
 }
 
-// tinygltf looks for every image file; the loader lets it find none (images are not decoded,
-// so they are never opened) and says so once in build_scene's texture warning instead.
+// tinygltf looks for every image file; those the loader refused are named once by grant_images
+// or the texture binder instead.
 bool is_image_lookup_note(const std::string& line) {
   return line.rfind("File not found : ", 0) == 0 || line.rfind("Failed to load external 'uri' for image", 0) == 0;
 }
@@ -111,28 +115,30 @@ gltf::JsonFacts check_glb(std::span<const unsigned char> bytes) {
   return gltf::scan_json(std::string_view(reinterpret_cast<const char*>(&bytes[20]), json_len));
 }
 
-// Images are never decoded: textures are unsupported, and decoding costs time and can fail.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
-  return true;
-}
-
-void check_extensions(const tinygltf::Model& model) {
-  for (const std::string& ext : model.extensionsRequired) {
+// Run on the pre-scan, before tinygltf parses anything, so a file that needs an extension Raio
+// lacks is named as such rather than failing later on what the extension changes (a Draco
+// accessor without a bufferView, say).
+void check_extensions(const gltf::JsonFacts& facts) {
+  for (const std::string& ext : facts.extensions_required) {
     if (std::none_of(supported_required.begin(), supported_required.end(),
                      [&](const char* s) { return ext == s; }))
       fail("requires extension " + ext + ", which is not supported");
   }
 }
 
-Scene finish(bool ok, const std::string& err, const std::string& warn,
-             const tinygltf::Model& model, const std::string& where) {
+Scene finish(bool ok, const std::string& err, const std::string& warn, const tinygltf::Model& model,
+             const std::string& where, const gltf::JsonFacts& facts, std::vector<std::string> early_warnings,
+             const GltfOptions& options) {
   if (!ok) fail("invalid glTF: " + (err.empty() ? std::string("tinygltf failed") : one_line(err)));
-  check_extensions(model);
   Scene scene;
   scene.source = where;
+  scene.warnings = std::move(early_warnings);
   add_warnings(warn, scene.warnings);
-  gltf::build_scene(model, scene);
+  gltf::BuildOptions bo;
+  bo.scene = options.scene;
+  for (const std::string& e : facts.extensions_used) bo.quantized |= e == "KHR_mesh_quantization";
+  for (const std::string& e : facts.extensions_required) bo.quantized |= e == "KHR_mesh_quantization";
+  gltf::build_scene(model, scene, bo);
   return scene;
 }
 
@@ -141,38 +147,90 @@ std::string tinygltf_base(const std::filesystem::path& base_dir) {
   return base_dir.empty() ? std::string(".") : base_dir.string();
 }
 
+bool uses(const gltf::JsonFacts& facts, const char* ext) {
+  return std::find(facts.extensions_used.begin(), facts.extensions_used.end(), ext) != facts.extensions_used.end() ||
+         std::find(facts.extensions_required.begin(), facts.extensions_required.end(), ext) !=
+             facts.extensions_required.end();
+}
+
+// tinygltf 2.7 insists that a primitive's index accessor has a bufferView, which a Draco
+// primitive's need not (its indices are in the compressed data): drop those "indices" before
+// tinygltf sees them. The JSON was already checked by scan_json (nesting, syntax).
+std::string without_draco_indices(std::string_view text) {
+  nlohmann::json doc = nlohmann::json::parse(text);
+  if (doc.contains("meshes") && doc["meshes"].is_array())
+    for (auto& mesh : doc["meshes"])
+      if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+        for (auto& prim : mesh["primitives"])
+          if (prim.is_object() && prim.contains("extensions") && prim["extensions"].is_object() &&
+              prim["extensions"].contains("KHR_draco_mesh_compression"))
+            prim.erase("indices");
+  return doc.dump();
+}
+
 Scene parse_text(std::string_view text, const std::string& where,
                  const std::filesystem::path& base_dir, const GltfOptions& options) {
   if (text.size() > kMaxGltfFileBytes) fail("file too large (over 4 GiB)");
   const gltf::JsonFacts facts = gltf::scan_json(text);
+  check_extensions(facts);
   gltf::FileGrant grant;
   const std::string base = tinygltf_base(base_dir);
   gltf::grant_buffers(facts, base_dir, base, false, options.allow_external_uris, grant);
+  std::vector<std::string> early;
+  gltf::grant_images(facts, base_dir, base, options.allow_external_uris, grant, early);
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skip_image, nullptr);
+  loader.SetImageLoader(gltf::keep_encoded_image, nullptr);
   loader.SetFsCallbacks(gltf::granted_fs(grant));
   tinygltf::Model model;
   std::string err, warn;
+  std::string edited;
+  if (uses(facts, "KHR_draco_mesh_compression")) {
+    edited = without_draco_indices(text);
+    text = edited;
+  }
   const bool ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
                                              static_cast<unsigned int>(text.size()), base);
-  return finish(ok, err, warn, model, where);
+  return finish(ok, err, warn, model, where, facts, std::move(early), options);
 }
 
 Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
                 const std::filesystem::path& base_dir, const GltfOptions& options) {
   if (bytes.size() > kMaxGltfFileBytes) fail("file too large (over 4 GiB)");
   const gltf::JsonFacts facts = check_glb(bytes);
+  check_extensions(facts);
   gltf::FileGrant grant;
   const std::string base = tinygltf_base(base_dir);
   gltf::grant_buffers(facts, base_dir, base, true, options.allow_external_uris, grant);
+  std::vector<std::string> early;
+  gltf::grant_images(facts, base_dir, base, options.allow_external_uris, grant, early);
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skip_image, nullptr);
+  loader.SetImageLoader(gltf::keep_encoded_image, nullptr);
   loader.SetFsCallbacks(gltf::granted_fs(grant));
   tinygltf::Model model;
   std::string err, warn;
+  std::vector<unsigned char> edited;
+  if (uses(facts, "KHR_draco_mesh_compression")) {
+    // The same edit inside the GLB: a new JSON chunk (space-padded to 4 bytes), the rest as it was.
+    const std::uint32_t json_len = le32(&bytes[12]);
+    std::string json = without_draco_indices(std::string_view(reinterpret_cast<const char*>(&bytes[20]), json_len));
+    while (json.size() % 4) json += ' ';
+    const std::size_t rest = (20 + std::size_t(json_len) + 3) & ~std::size_t{3};
+    const std::size_t tail = le32(&bytes[8]) > rest ? le32(&bytes[8]) - rest : 0;
+    edited.resize(20 + json.size() + tail);
+    std::memcpy(edited.data(), bytes.data(), 12);
+    auto put32 = [&](std::size_t at, std::uint32_t v) {
+      for (int k = 0; k < 4; ++k) edited[at + std::size_t(k)] = static_cast<unsigned char>(v >> (8 * k));
+    };
+    put32(8, std::uint32_t(edited.size()));
+    put32(12, std::uint32_t(json.size()));
+    std::memcpy(&edited[16], "JSON", 4);
+    std::memcpy(&edited[20], json.data(), json.size());
+    if (tail) std::memcpy(&edited[20 + json.size()], &bytes[rest], tail);
+    bytes = edited;
+  }
   const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                               static_cast<unsigned int>(bytes.size()), base);
-  return finish(ok, err, warn, model, where);
+  return finish(ok, err, warn, model, where, facts, std::move(early), options);
 }
 
 Scene parse_bytes(std::span<const unsigned char> bytes, const std::string& where, const std::string& ext,

@@ -9,8 +9,8 @@
 //
 // Files are hostile until checked (README "Limits"): the JSON's nesting, the node hierarchy
 // and every size are checked against the limits below before anything is allocated for them,
-// and buffer URIs resolve inside the asset's folder only. Image files are never opened (they
-// are not decoded).
+// and buffer and image URIs resolve inside the asset's folder only. Images are decoded from
+// memory (engine/texture_decode.h), their declared size checked before any pixel is allocated.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -35,10 +35,14 @@ inline constexpr std::size_t kMaxAccessorElements = std::size_t{1} << 28;
 // Triangles of a whole scene (48 B each, plus normals and BVH nodes), checked per primitive
 // before its triangles are added.
 inline constexpr std::size_t kMaxTriangles = std::size_t{1} << 26;
+// External image files, checked (by size on disk) before they are read.
+inline constexpr std::uint64_t kMaxImageFileBytes = std::uint64_t{1} << 30;
 
 struct GltfOptions {
   // Lets buffer URIs leave the asset's folder: `..` above it, absolute paths, file: URIs.
   bool allow_external_uris = false;
+  // Which of the file's scenes to load (--scene N); -1: the default scene (or scene 0).
+  int scene = -1;
 };
 
 // .gltf or .glb, told apart by the GLB magic bytes rather than the file name.

@@ -149,16 +149,17 @@ bool no_writes(std::string* err, const std::string&, const std::vector<unsigned 
 
 }  // namespace
 
-fs::path resolve_buffer_uri(const BufferRef& b, const fs::path& base_dir, bool allow_external) {
-  const std::string label = "buffer " + std::to_string(b.index) + " uri '" + b.uri + "'";
-  if (b.uri.empty()) fail("buffer " + std::to_string(b.index) + " has an empty uri");
+namespace {
+
+// The checked file a relative (or, when allowed, absolute or file:) URI names; fails naming it.
+fs::path resolve_uri(const std::string& uri, const std::string& label, const fs::path& base_dir, bool allow_external) {
   fs::path path;
-  const std::string scheme = scheme_of(b.uri);
+  const std::string scheme = scheme_of(uri);
   if (scheme == "file") {
     if (!allow_external)
       fail(label + ": file: URIs are refused, they can name any file on the machine (" + kAllow + ")");
     // file:/p, file:///p or file://localhost/p (RFC 8089).
-    std::string rest = b.uri.substr(5);
+    std::string rest = uri.substr(5);
     if (rest.rfind("//", 0) == 0) {
       const std::size_t slash = rest.find('/', 2);
       const std::string host = rest.substr(2, slash == std::string::npos ? std::string::npos : slash - 2);
@@ -170,7 +171,7 @@ fs::path resolve_buffer_uri(const BufferRef& b, const fs::path& base_dir, bool a
   } else if (!scheme.empty()) {
     fail(label + ": URI scheme '" + scheme + ":' is not supported (only relative paths and data: URIs)");
   } else {
-    path = percent_decode(b.uri, label);
+    path = percent_decode(uri, label);
     if (path.is_absolute()) {
       if (!allow_external) fail(label + " is an absolute path, outside the asset's folder (" + kAllow + ")");
     } else if (climbs_out(path) && !allow_external) {
@@ -191,6 +192,16 @@ fs::path resolve_buffer_uri(const BufferRef& b, const fs::path& base_dir, bool a
     if (ec || !is_within(real, real_base))
       fail(label + " leads outside the asset's folder through a symbolic link (" + kAllow + ")");
   }
+  return resolved;
+}
+
+}  // namespace
+
+fs::path resolve_buffer_uri(const BufferRef& b, const fs::path& base_dir, bool allow_external) {
+  const std::string label = "buffer " + std::to_string(b.index) + " uri '" + b.uri + "'";
+  if (b.uri.empty()) fail("buffer " + std::to_string(b.index) + " has an empty uri");
+  const fs::path resolved = resolve_uri(b.uri, label, base_dir, allow_external);
+  std::error_code ec;
   const std::uintmax_t size = fs::file_size(resolved, ec);
   if (ec) fail(label + ": cannot read its size: " + ec.message());
   if (size > kMaxBufferBytes)
@@ -218,6 +229,28 @@ void grant_buffers(const JsonFacts& facts, const fs::path& base_dir, const std::
     if (!fresh && it->second != file)
       fail("buffer " + std::to_string(b.index) + " uri '" + b.uri + "' collides with another buffer's uri ('+' and "
            "' ' are the same to the glTF parser)");
+  }
+}
+
+void grant_images(const JsonFacts& facts, const fs::path& base_dir, const std::string& tinygltf_base,
+                  bool allow_external, FileGrant& grant, std::vector<std::string>& warnings) {
+  for (const ImageRef& im : facts.images) {
+    const std::string label = "image " + std::to_string(im.index) + " uri '" + im.uri + "'";
+    try {
+      if (im.uri.empty()) fail("image " + std::to_string(im.index) + " has an empty uri");
+      const fs::path file = resolve_uri(im.uri, label, base_dir, allow_external);
+      std::error_code ec;
+      const std::uintmax_t size = fs::file_size(file, ec);
+      if (ec) fail(label + ": cannot read its size: " + ec.message());
+      if (size > kMaxImageFileBytes)
+        fail(label + " is " + std::to_string(size) + " bytes, more than the limit of " +
+             std::to_string(kMaxImageFileBytes) + " (see README \"Limits\")");
+      const std::string key = tinygltf_join(tinygltf_base, tinygltf_decode(im.uri));
+      auto [it, fresh] = grant.files.try_emplace(key, file);
+      if (!fresh && it->second != file) fail(label + " collides with another file's uri");
+    } catch (const Problem& p) {
+      warnings.push_back(std::string(p.what()) + ": materials using it keep their factors alone");
+    }
   }
 }
 

@@ -29,6 +29,17 @@ struct PreparedScene {
   std::vector<gpu::TriangleNormals> normals;  // by Triangle.id; empty if the scene has none
   std::vector<gpu::Material> materials;
   std::vector<gpu::Light> lights;
+  // Shading inputs (empty for scenes without textures, vertex colours or cut-outs).
+  std::vector<gpu::ShadingMaterial> shading_materials;
+  std::vector<gpu::TriangleUVs> uvs;           // by Triangle.id
+  std::vector<gpu::TriangleColors> colors;     // by Triangle.id
+  std::vector<gpu::TriangleTangents> tangents; // by Triangle.id
+  TexturePool textures;                        // the scene's textures, then the environment's
+  gpu::SkyParams sky{};
+  bool has_sky = false;          // misses see a colour or an environment (RAIO_FLAG_SKY)
+  bool varying = false;          // some triangle's material varies per hit
+  bool hit_filter = false;       // some triangle is alpha-tested or culls its back
+  bool emissive = false;         // some material emits
   bool uses_bvh = false;
   BvhStats bvh;
   std::string accel_reason;  // why auto chose what it chose
@@ -40,5 +51,8 @@ struct PreparedScene {
 std::uint32_t accel_crossover_triangles();
 
 PreparedScene prepare_scene(const Scene& scene, Accel accel);
+
+// The frame flags the scene's features ask for (RAIO_FLAG_SHADING_INPUTS, ...).
+std::uint32_t scene_feature_flags(const PreparedScene& p);
 
 }  // namespace raio

@@ -1,5 +1,6 @@
 #include "render_settings.h"
 
+#include <cmath>
 #include <string>
 
 #include "error.h"
@@ -17,6 +18,16 @@ void validate(const RenderSettings& s) {
     throw Error("--width x --height", "more than 2^28 pixels");
   if (s.spp == 0 || s.spp > kMaxSpp)
     throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
+  auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  if (!finite3(s.background) || s.background.x < 0 || s.background.y < 0 || s.background.z < 0)
+    throw Error("--background", "must be three finite numbers >= 0");
+  if (!finite3(s.ambient) || s.ambient.x < 0 || s.ambient.y < 0 || s.ambient.z < 0)
+    throw Error("--ambient", "must be finite and >= 0 (or 'env')");
+  if (!std::isfinite(s.environment_rotation)) throw Error("--environment-rotation", "must be a finite number of degrees");
+  if (!std::isfinite(s.environment_scale) || s.environment_scale < 0)
+    throw Error("--environment-scale", "must be a finite number >= 0");
+  if (s.ambient_from_environment && s.environment.empty())
+    throw Error("--ambient", "'env' needs --environment FILE");
   if (s.depth > kMaxDepth)
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
 }

@@ -4,6 +4,8 @@
 #include <functional>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "frame_plan.h"
 #include "prepared_scene.h"
 
@@ -21,6 +23,11 @@ struct RenderSettings {
   FrameKind kind = FrameKind::render;
   bool aov = false;
   glm::vec3 ambient{0.0f};        // the paper's ambient light; 0 by default
+  bool ambient_from_environment = false;  // --ambient env: the environment's mean radiance
+  glm::vec3 background{0.0f};     // what camera and mirror rays that miss see (no environment)
+  std::string environment;        // equirectangular image (EXR, HDR, ...); empty: none
+  float environment_rotation = 0.0f;  // degrees about +Y
+  float environment_scale = 1.0f;
   std::size_t max_tile_pixels = 0;  // 0: the backend's limit, capped at 1 Mi pixels
 };
 

@@ -6,6 +6,7 @@
 
 #include "camera_setup.h"
 #include "error.h"
+#include "sky_setup.h"
 
 namespace raio {
 
@@ -35,6 +36,12 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   job.camera = make_camera(desc, settings.width, settings.height);
   job.prepared = prepare_scene(scene, settings.accel);
   if (settings.accel == Accel::auto_select) job.notes.push_back("acceleration: " + job.prepared.accel_reason);
+  const glm::vec3 env_mean = setup_sky(job.prepared, settings);
+  if (settings.ambient_from_environment) {
+    job.settings.ambient = env_mean;
+    job.notes.push_back("ambient light from the environment's mean: " + std::to_string(env_mean.x) + ", " +
+                        std::to_string(env_mean.y) + ", " + std::to_string(env_mean.z));
+  }
   if (job.prepared.lights.empty() && settings.kind == FrameKind::render) {
     job.prepared.lights.push_back(default_light(scene.bounds, job.camera));
     job.notes.push_back("no lights in the scene: added a default point light");
@@ -61,6 +68,7 @@ gpu::FrameParams frame_params(const RenderJob& job) {
   if (!job.prepared.normals.empty()) fp.flags |= gpu::RAIO_FLAG_HAS_NORMALS;
   if (job.prepared.uses_bvh) fp.flags |= gpu::RAIO_FLAG_USE_BVH;
   if (s.aov) fp.flags |= gpu::RAIO_FLAG_WRITE_AOV;
+  fp.flags |= scene_feature_flags(job.prepared);
   fp.ambient = s.ambient;
   return fp;
 }
@@ -77,6 +85,12 @@ RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels) {
   o.triangles = job.prepared.triangles.size();
   o.nodes = job.prepared.nodes.size();
   o.materials = job.prepared.materials.size();
+  o.texel_words = job.prepared.textures.words.size();
+  o.texture_refs = job.prepared.textures.refs.size();
+  o.shading_materials = job.prepared.shading_materials.size();
+  o.colors = !job.prepared.colors.empty();
+  o.tangents = !job.prepared.tangents.empty();
+  o.hit_filter = job.prepared.hit_filter;
   return build_frame_graph(o);
 }
 

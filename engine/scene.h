@@ -35,11 +35,26 @@ struct CameraDesc {
   std::string name;
 };
 
+// Every texture of a scene in one pool of 32-bit words (kernels/shared/texture_sample.h): the
+// sRGB table first, then each image's levels; TextureRef says where and how to sample.
+struct TexturePool {
+  std::vector<std::uint32_t> words;  // empty, or starting with gpu::RAIO_SRGB_TABLE_WORDS
+  std::vector<gpu::TextureRef> refs;
+  std::uint64_t texel_bytes() const;  // bytes of texels, mip levels included (not the table)
+};
+
 struct Scene {
   std::string source;                          // file path, or "paper:f9" for built-ins
   std::vector<gpu::Triangle> triangles;        // load order: triangles[i].id == i
   std::vector<gpu::TriangleNormals> normals;   // empty, or one entry per triangle
   std::vector<gpu::Material> materials;        // never empty once loaded
+  // Materials that vary per hit or cut out (docs/materials.md): empty, or one per material,
+  // and then uvs too; colors and tangents are empty or one per triangle, by Triangle.id.
+  std::vector<gpu::ShadingMaterial> shading_materials;
+  std::vector<gpu::TriangleUVs> uvs;
+  std::vector<gpu::TriangleColors> colors;
+  std::vector<gpu::TriangleTangents> tangents;
+  TexturePool textures;
   std::vector<gpu::Light> lights;              // may be empty: the renderer adds a default
   std::vector<CameraDesc> cameras;             // may be empty: the renderer frames the bounds
   Bounds bounds;

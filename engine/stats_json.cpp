@@ -23,6 +23,13 @@ nlohmann::json stats_json(const RenderJob& job, const RenderResult& r) {
   j["rays"] = {{"primary", s.primary_rays}, {"shadow", s.shadow_rays}, {"reflection", s.reflection_rays}};
   j["triangles"] = job.triangles;
   j["accel"] = job.prepared.uses_bvh ? "bvh" : "list";
+  const PreparedScene& p = job.prepared;
+  std::uint64_t inputs = p.shading_materials.size() * sizeof(gpu::ShadingMaterial) +
+                         p.uvs.size() * sizeof(gpu::TriangleUVs) + p.colors.size() * sizeof(gpu::TriangleColors) +
+                         p.tangents.size() * sizeof(gpu::TriangleTangents) + p.textures.refs.size() * sizeof(gpu::TextureRef);
+  // Bytes of texels, mip levels included (the 1 KiB sRGB table is not counted).
+  j["textures"] = {{"count", p.textures.refs.size()}, {"texel_bytes", p.textures.texel_bytes()},
+                   {"pool_bytes", p.textures.words.size() * 4}, {"shading_input_bytes", inputs}};
   if (job.prepared.uses_bvh)
     j["bvh"] = {{"build_ms", job.prepared.bvh.build_ms}, {"nodes", job.prepared.bvh.nodes},
                 {"leaves", job.prepared.bvh.leaves}, {"depth", job.prepared.bvh.depth},

@@ -33,7 +33,14 @@ layout(set = 0, binding = RAIO_BIND_TRIANGLES) uniform usamplerBuffer triangle_t
 layout(set = 0, binding = RAIO_BIND_NODES) uniform usamplerBuffer node_texels;
 layout(set = 0, binding = RAIO_BIND_MATERIALS) uniform usamplerBuffer material_texels;
 layout(scalar, set = 0, binding = RAIO_BIND_NORMALS) readonly buffer Norms { TriangleNormals normals[]; };
-layout(scalar, set = 0, binding = RAIO_BIND_LIGHTS) uniform Lights { Light lights[RAIO_MAX_LIGHTS]; };
+layout(scalar, set = 0, binding = RAIO_BIND_LIGHTS) uniform Lights { Light lights[RAIO_MAX_LIGHTS]; SkyParams sky; };
+// Shading-input scenes (textures, vertex colours): see shared/bindings.h.
+layout(set = 0, binding = RAIO_BIND_TEXEL_POOL) uniform usamplerBuffer pool_words;
+layout(set = 0, binding = RAIO_BIND_SHADING_MATERIALS) uniform usamplerBuffer shading_material_texels;
+layout(set = 0, binding = RAIO_BIND_TEXTURE_REFS) uniform usamplerBuffer texture_ref_texels;
+layout(set = 0, binding = RAIO_BIND_UVS) uniform usamplerBuffer uv_texels;
+layout(set = 0, binding = RAIO_BIND_COLORS) uniform usamplerBuffer color_texels;
+layout(set = 0, binding = RAIO_BIND_TANGENTS) uniform usamplerBuffer tangent_texels;
 layout(scalar, set = 0, binding = RAIO_BIND_CAMERA) uniform CameraBlock { Camera camera; };
 
 // Wavefront buffers: written through storage bindings as whole 16-byte words (one store loop
@@ -63,10 +70,12 @@ layout(scalar, push_constant) uniform Push {
 Camera u_camera;
 PassParams u_pass;
 Light u_lights[RAIO_MAX_LIGHTS];
+SkyParams u_sky;
 void load_uniforms() {
   u_camera = camera;
   u_pass = pass;
   for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) u_lights[l] = lights[l];
+  if ((SPEC_FLAGS & RAIO_FLAG_SKY) != 0u) u_sky = sky;
 }
 
 // Three 16-byte words as vec3 + 32-bit field pairs: the shape of RayItem, ShadowItem and
@@ -84,7 +93,7 @@ Triangle raio_triangle(uint i) {
   t.v1 = RAIO_WORD_XYZ(b);
   t.material = b.w;
   t.v2 = RAIO_WORD_XYZ(c);
-  t.pad = c.w;
+  t.flags = c.w;
   return t;
 }
 
@@ -108,12 +117,77 @@ Material raio_material(uint i) {
   m.diffuse = a.xyz;
   m.shininess = a.w;
   m.specular = b.xyz;
-  m.pad0 = b.w;
+  m.emissive_r = b.w;
   m.ambient = c.xyz;
-  m.pad1 = c.w;
+  m.emissive_g = c.w;
   m.mirror = d.xyz;
-  m.pad2 = d.w;
+  m.emissive_b = d.w;
   return m;
+}
+
+ShadingMaterial raio_shading_material(uint i) {
+  uvec4 a = RAIO_FETCH(shading_material_texels, 5u * i);
+  uvec4 b = RAIO_FETCH(shading_material_texels, 5u * i + 1u);
+  uvec4 c = RAIO_FETCH(shading_material_texels, 5u * i + 2u);
+  uvec4 d = RAIO_FETCH(shading_material_texels, 5u * i + 3u);
+  uvec4 e = RAIO_FETCH(shading_material_texels, 5u * i + 4u);
+  ShadingMaterial m;
+  m.base_color = uintBitsToFloat(a);
+  m.emissive = RAIO_WORD_XYZ(b);
+  m.alpha_cutoff = uintBitsToFloat(b.w);
+  m.metallic = uintBitsToFloat(c.x);
+  m.roughness = uintBitsToFloat(c.y);
+  m.normal_scale = uintBitsToFloat(c.z);
+  m.occlusion_strength = uintBitsToFloat(c.w);
+  m.base_texture = d.x;
+  m.metallic_roughness_texture = d.y;
+  m.normal_texture = d.z;
+  m.occlusion_texture = d.w;
+  m.emissive_texture = e.x;
+  m.fixed_fields = e.y;
+  m.pad0 = e.z;
+  m.pad1 = e.w;
+  return m;
+}
+
+TextureRef raio_texture_ref(uint i) {
+  uvec4 a = RAIO_FETCH(texture_ref_texels, 3u * i);
+  uvec4 b = RAIO_FETCH(texture_ref_texels, 3u * i + 1u);
+  uvec4 c = RAIO_FETCH(texture_ref_texels, 3u * i + 2u);
+  TextureRef t;
+  t.row0 = RAIO_WORD_XYZ(a);
+  t.offset = a.w;
+  t.row1 = RAIO_WORD_XYZ(b);
+  t.size = b.w;
+  t.levels = c.x;
+  t.sampling = c.y;
+  t.texcoord = c.z;
+  t.lod_bias = uintBitsToFloat(c.w);
+  return t;
+}
+
+TriangleUVs raio_uvs(uint i) {
+  TriangleUVs u;
+  u.uv0 = uintBitsToFloat(RAIO_FETCH(uv_texels, 3u * i));
+  u.uv1 = uintBitsToFloat(RAIO_FETCH(uv_texels, 3u * i + 1u));
+  u.uv2 = uintBitsToFloat(RAIO_FETCH(uv_texels, 3u * i + 2u));
+  return u;
+}
+
+TriangleColors raio_colors(uint i) {
+  TriangleColors c;
+  c.c0 = uintBitsToFloat(RAIO_FETCH(color_texels, 3u * i));
+  c.c1 = uintBitsToFloat(RAIO_FETCH(color_texels, 3u * i + 1u));
+  c.c2 = uintBitsToFloat(RAIO_FETCH(color_texels, 3u * i + 2u));
+  return c;
+}
+
+TriangleTangents raio_tangents(uint i) {
+  TriangleTangents t;
+  t.t0 = uintBitsToFloat(RAIO_FETCH(tangent_texels, 3u * i));
+  t.t1 = uintBitsToFloat(RAIO_FETCH(tangent_texels, 3u * i + 1u));
+  t.t2 = uintBitsToFloat(RAIO_FETCH(tangent_texels, 3u * i + 2u));
+  return t;
 }
 
 #define RAIO_SCENE_PARAMS
@@ -123,6 +197,13 @@ Material raio_material(uint i) {
 #define RAIO_NORMALS(i) normals[i]
 #define RAIO_MATERIAL(i) raio_material(i)
 #define RAIO_LIGHT(i) u_lights[i]
+#define RAIO_POOL_WORD(i) RAIO_FETCH(pool_words, i).x
+#define RAIO_SHADING_MATERIAL(i) raio_shading_material(i)
+#define RAIO_TEXTURE_REF(i) raio_texture_ref(i)
+#define RAIO_UVS(i) raio_uvs(i)
+#define RAIO_COLORS(i) raio_colors(i)
+#define RAIO_TANGENTS(i) raio_tangents(i)
+#define RAIO_SKY u_sky
 
 RayItem ray_in(uint i) {
   uvec4 a = RAIO_FETCH(ray_texels, 3u * i);

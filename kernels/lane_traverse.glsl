@@ -130,7 +130,9 @@ HitItem lane_closest(FrameParams fp, vec3 org, vec3 dir, float tmax) {
       Triangle tri = RAIO_TRIANGLE(i);
       vec3 tuv;
       if (lane_intersect_one(tri, wr, org, dir, inv, neg, hit.t * RAIO_T_MARGIN, mt, tuv) &&
-          (tuv.x < hit.t || (tuv.x == hit.t && hit.prim != RAIO_NO_HIT && tri.id < hit_id))) {
+          (tuv.x < hit.t || (tuv.x == hit.t && hit.prim != RAIO_NO_HIT && tri.id < hit_id)) &&
+          ((fp.flags & RAIO_FLAG_HIT_FILTER) == 0u || (tri.flags & (RAIO_TRI_ALPHA_MASK | RAIO_TRI_CULL_BACK)) == 0u ||
+           hit_counts(fp.flags, tri, dir, tuv.y, tuv.z, true))) {
         hit.t = tuv.x;
         hit.u = tuv.y;
         hit.v = tuv.z;
@@ -166,7 +168,11 @@ bool lane_any(FrameParams fp, vec3 org, vec3 dir, float tmax) {
     if (done) break;
     for (uint i = ref; i < ref + count; ++i) {
       vec3 tuv;
-      if (lane_intersect_one(RAIO_TRIANGLE(i), wr, org, dir, inv, neg, tmax, mt, tuv)) return true;
+      Triangle tri = RAIO_TRIANGLE(i);
+      if (lane_intersect_one(tri, wr, org, dir, inv, neg, tmax, mt, tuv) &&
+          ((fp.flags & RAIO_FLAG_HIT_FILTER) == 0u || (tri.flags & RAIO_TRI_ALPHA_MASK) == 0u ||
+           hit_counts(fp.flags, tri, dir, tuv.y, tuv.z, false)))
+        return true;
     }
     count = 0u;
     if (!lane_pop_any(sp, ref, count)) break;

@@ -15,9 +15,13 @@ void main() {
   HitItem h = hit_in(i);
   uint local = r.pixel - f.tile_offset;
   bool want_aov = (f.flags & RAIO_FLAG_WRITE_AOV) != 0u && u_pass.writes_aov != 0u && f.sample_index == 0u &&
-                  r.depth == 0u;
+                  ray_bounce(r) == 0u;
   if (h.prim == RAIO_NO_HIT) {
     if (want_aov) store_aov(local, aov_miss());
+    if ((f.flags & RAIO_FLAG_SKY) != 0u) {
+      vec4 px = film_in(local);
+      film[local] = vec4(px.rgb + shade_miss(u_camera, r), px.w);
+    }
     ShadowItem sh;
     sh.origin = vec3(0.0);
     sh.tmax = 0.0;
@@ -28,7 +32,7 @@ void main() {
     for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) store_shadow(i * SPEC_LIGHT_COUNT + l, sh);
     return;
   }
-  SurfacePoint s = surface_at(f, r, h);
+  SurfacePoint s = shading_point(f, u_camera, r, h);
   vec4 px = film_in(local);
   film[local] = vec4(px.rgb + shade_ambient(f, r, s), px.w);
   for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) store_shadow(i * SPEC_LIGHT_COUNT + l, shadow_item(r, s, l));

@@ -13,6 +13,13 @@ layout(scalar, set = 0, binding = 3) readonly buffer Mats { Material materials[]
 layout(scalar, set = 0, binding = 4) readonly buffer Lights { Light lights[]; };
 layout(scalar, set = 0, binding = 5) writeonly buffer Rays { RayItem rays[]; };
 layout(scalar, set = 0, binding = 6) writeonly buffer Hits { HitItem hits[]; };
+layout(scalar, set = 0, binding = 7) readonly buffer Pool { uint pool[]; };
+layout(scalar, set = 0, binding = 8) readonly buffer SMats { ShadingMaterial shading_materials[]; };
+layout(scalar, set = 0, binding = 9) readonly buffer TRefs { TextureRef texture_refs[]; };
+layout(scalar, set = 0, binding = 10) readonly buffer Uvs { TriangleUVs uvs[]; };
+layout(scalar, set = 0, binding = 11) readonly buffer Cols { TriangleColors colors[]; };
+layout(scalar, set = 0, binding = 12) readonly buffer Tans { TriangleTangents tangents[]; };
+layout(scalar, set = 0, binding = 13) uniform SkyBlock { SkyParams sky; };
 layout(scalar, push_constant) uniform Push { FrameParams fp; Camera cam_unused; };
 #define RAIO_SCENE_PARAMS
 #define RAIO_SCENE_ARGS
@@ -21,7 +28,15 @@ layout(scalar, push_constant) uniform Push { FrameParams fp; Camera cam_unused; 
 #define RAIO_NORMALS(i) normals[i]
 #define RAIO_MATERIAL(i) materials[i]
 #define RAIO_LIGHT(i) lights[i]
+#define RAIO_POOL_WORD(i) pool[i]
+#define RAIO_SHADING_MATERIAL(i) shading_materials[i]
+#define RAIO_TEXTURE_REF(i) texture_refs[i]
+#define RAIO_UVS(i) uvs[i]
+#define RAIO_COLORS(i) colors[i]
+#define RAIO_TANGENTS(i) tangents[i]
+#define RAIO_SKY sky
 #include "shared/stages.h"
+#include "shared/tonemap.h"
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
@@ -35,7 +50,7 @@ void main() {
   RayItem r = raygen_item(fp, cam, i);
   HitItem h = trace_closest(fp, r.origin, r.dir, r.tmax);
   if (h.prim != RAIO_NO_HIT) {
-    SurfacePoint s = surface_at(fp, r, h);
+    SurfacePoint s = shading_point(fp, cam, r, h);
     ShadowItem sh = shadow_item(r, s, 0u);
     if (!trace_any(fp, sh.origin, sh.dir, sh.tmax)) r.throughput += sh.radiance;
     RayItem next;
@@ -43,6 +58,10 @@ void main() {
     AovItem a = aov_item(h, s);
     r.throughput += a.normal + shade_ambient(fp, r, s);
   }
+  else {
+    r.throughput += shade_miss(cam, r);
+  }
+  r.throughput = tonemap(r.throughput, RAIO_TONEMAP_AGX) + tonemap(r.throughput, RAIO_TONEMAP_PBR_NEUTRAL);
   rays[i] = r;
   hits[i] = h;
 }

@@ -1,12 +1,15 @@
 #include "render_command.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "backend_choice.h"
+#include "engine/display_transform.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
@@ -29,7 +32,32 @@ struct RenderOptions {
   std::string print_graph;  // "", text or dot
   bool quiet = false;
   bool allow_external_uris = false;
+  std::string ambient;     // grey level, R,G,B or env
+  std::string background;  // R,G,B or a grey level
+  std::string tonemap = "clamp";
+  float exposure = 0.0f;
+  int scene_index = -1;
 };
+
+// "v" or "r,g,b": finite numbers, for colour options.
+glm::vec3 parse_color(const std::string& text, const char* flag) {
+  std::vector<float> v;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = text.find(',', at);
+    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    char* end = nullptr;
+    const float f = std::strtof(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f))
+      throw Error(flag, "'" + text + "' is not a number or R,G,B");
+    v.push_back(f);
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (v.size() == 1) return glm::vec3(v[0]);
+  if (v.size() != 3) throw Error(flag, "'" + text + "' must be one number or three (R,G,B)");
+  return glm::vec3(v[0], v[1], v[2]);
+}
 
 std::string stage_summary(const FrameStats& s) {
   std::string out;
@@ -58,11 +86,24 @@ void run(const RenderOptions& o) {
   else
     throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
   s.aov = !o.aov.empty();
+  if (o.ambient == "env")
+    s.ambient_from_environment = true;
+  else if (!o.ambient.empty())
+    s.ambient = parse_color(o.ambient, "--ambient");
+  if (!o.background.empty()) s.background = parse_color(o.background, "--background");
+  DisplayTransform display;
+  display.tonemap = parse_tonemap(o.tonemap);
+  if (!std::isfinite(o.exposure) || std::abs(o.exposure) > 64.0f)
+    throw Error("--exposure", "must be a finite number of stops in [-64, 64]");
+  display.exposure = o.exposure;
   validate(s);
   // Everything that can fail cheaply fails before the render starts.
-  check_output_path(o.output, o.aov);
+  const ImageFormat format = check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
-  Scene scene = load_scene_spec(o.scene, GltfOptions{o.allow_external_uris});
+  GltfOptions gltf;
+  gltf.allow_external_uris = o.allow_external_uris;
+  gltf.scene = o.scene_index;
+  Scene scene = load_scene_spec(o.scene, gltf);
   if (!o.quiet)
     for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
   if (!o.quiet && (scene.dropped_degenerate || scene.dropped_nonfinite))
@@ -88,6 +129,7 @@ void run(const RenderOptions& o) {
   if (o.backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
+  if (format == ImageFormat::png) apply_display_transform(result.image, display);
   write_image(o.output, result, o.aov);
   if (!o.stats.empty()) {
     const nlohmann::json j = stats_json(job, result);
@@ -132,8 +174,21 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str();
   cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON");
   cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(',');
-  cmd->add_option("--ambient", o->settings.ambient.x, "Ambient light of the paper's model (grey level)")
-      ->each([o](const std::string&) { o->settings.ambient = glm::vec3(o->settings.ambient.x); });
+  cmd->add_option("--ambient", o->ambient,
+                  "Ambient light of the paper's model: a grey level, R,G,B, or env (the environment's mean)");
+  cmd->add_option("--background", o->background, "Radiance seen where rays miss: R,G,B or a grey level (default 0)");
+  cmd->add_option("--environment", o->settings.environment,
+                  "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss");
+  cmd->add_option("--environment-rotation", o->settings.environment_rotation, "Environment rotation about +Y, degrees")
+      ->capture_default_str();
+  cmd->add_option("--environment-scale", o->settings.environment_scale, "Environment radiance multiplier")
+      ->capture_default_str();
+  cmd->add_option("--exposure", o->exposure, "Exposure in stops (EV) for PNG output; EXR stays linear")
+      ->capture_default_str();
+  cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
+      ->capture_default_str();
+  cmd->add_option("--scene", o->scene_index, "Scene of a multi-scene glTF file (-1: its default scene)")
+      ->capture_default_str();
   cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
       ->expected(0, 1)
       ->default_str("text")

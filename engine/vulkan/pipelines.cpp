@@ -15,7 +15,8 @@ namespace raio::vk {
 VkDescriptorType descriptor_type(std::uint32_t binding) {
   switch (gpu::binding_kind(binding)) {
     case gpu::RAIO_KIND_UNIFORM: return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    case gpu::RAIO_KIND_TEXELS: return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    case gpu::RAIO_KIND_TEXELS:
+    case gpu::RAIO_KIND_WORDS: return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     default: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   }
 }

@@ -12,8 +12,12 @@ namespace raio::vk {
 
 constexpr VkDeviceSize kTexelBytes = 16;
 
-TexelView::TexelView(const Context& ctx, const Buffer& buffer) : device_(ctx.device()) {
-  const VkDeviceSize texels = buffer.size() / kTexelBytes;
+TexelView::TexelView(const Context& ctx, const Buffer& buffer)
+    : TexelView(ctx, buffer, VK_FORMAT_R32G32B32A32_UINT, kTexelBytes) {}
+
+TexelView::TexelView(const Context& ctx, const Buffer& buffer, VkFormat format, VkDeviceSize texel_bytes)
+    : device_(ctx.device()) {
+  const VkDeviceSize texels = buffer.size() / texel_bytes;
   if (texels == 0) throw Error("vulkan", "texel view of a buffer smaller than one texel");
   if (texels > ctx.limits().maxTexelBufferElements)
     throw Error("vulkan", "buffer of " + std::to_string(texels) + " texels exceeds this device's maxTexelBufferElements of " +
@@ -21,9 +25,9 @@ TexelView::TexelView(const Context& ctx, const Buffer& buffer) : device_(ctx.dev
   VkBufferViewCreateInfo ci{};
   ci.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
   ci.buffer = buffer.get();
-  ci.format = VK_FORMAT_R32G32B32A32_UINT;
+  ci.format = format;
   ci.offset = 0;
-  ci.range = texels * kTexelBytes;
+  ci.range = texels * texel_bytes;
   RAIO_VK_CHECK(vkCreateBufferView(device_, &ci, nullptr, &view_));
 }
 

@@ -14,6 +14,8 @@ class TexelView {
   // The buffer needs VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT; its size is rounded down to
   // whole 16-byte texels. Throws if it holds more texels than maxTexelBufferElements.
   TexelView(const Context& ctx, const Buffer& buffer);
+  // A view in another 32-bit-word format (VK_FORMAT_R32_UINT for the texel pool).
+  TexelView(const Context& ctx, const Buffer& buffer, VkFormat format, VkDeviceSize texel_bytes);
   ~TexelView();
   TexelView(TexelView&& o) noexcept;
   TexelView& operator=(TexelView&& o) noexcept;

@@ -53,8 +53,17 @@ constexpr std::size_t kPreferredTilePixels = std::size_t(1) << 17;
 struct SceneBuffers {
   Buffer triangles, nodes, normals, materials, lights;
   TexelView triangle_texels, node_texels, material_texels;
+  // Shading inputs (shared/bindings.h RAIO_BIND_TEXEL_POOL..TANGENTS); empty when absent.
+  Buffer pool, shading_materials, texture_refs, uvs, colors, tangents;
+  TexelView pool_words, shading_material_texels, texture_ref_texels, uv_texels, color_texels, tangent_texels;
   std::uint32_t triangle_count = 0, node_count = 0, light_count = 0;
   bool has_normals = false;
+};
+
+// The lights' uniform block: RAIO_MAX_LIGHTS lights, then what misses see (bindings.glsl).
+struct LightBlock {
+  gpu::Light lights[gpu::RAIO_MAX_LIGHTS];
+  gpu::SkyParams sky;
 };
 
 struct TileBuffers {
@@ -94,6 +103,7 @@ class VulkanBackend final : public Backend {
 
     dummy_ = Buffer(ctx_, 256, kWavefront | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::device);
     dummy_texels_ = TexelView(ctx_, dummy_);
+    dummy_words_ = TexelView(ctx_, dummy_, VK_FORMAT_R32_UINT, 4);
     camera_ = Buffer(ctx_, sizeof(gpu::Camera), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::host);
     counters_ = Buffer(ctx_, gpu::RAIO_COUNTER_WORDS * sizeof(std::uint32_t), kStorage, Placement::host);
     dispatch_ = Buffer(ctx_, gpu::RAIO_MAX_TRACKED_BOUNCES * sizeof(VkDispatchIndirectCommand),
@@ -151,10 +161,11 @@ class VulkanBackend final : public Backend {
     if (scene_.nodes) scene_.node_texels = TexelView(ctx_, scene_.nodes);
     if (scene_.materials) scene_.material_texels = TexelView(ctx_, scene_.materials);
     // A uniform block of RAIO_MAX_LIGHTS lights: the shader's static size, zeros past the scene's.
-    std::vector<gpu::Light> lights(gpu::RAIO_MAX_LIGHTS, gpu::Light{});
-    std::copy_n(s.lights.begin(), std::min<std::size_t>(s.lights.size(), gpu::RAIO_MAX_LIGHTS), lights.begin());
-    scene_.lights = make_scene_buffer("lights", lights.data(), lights.size() * sizeof(gpu::Light),
-                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    LightBlock block{};
+    std::copy_n(s.lights.begin(), std::min<std::size_t>(s.lights.size(), gpu::RAIO_MAX_LIGHTS), block.lights);
+    block.sky = s.sky;
+    scene_.lights = make_scene_buffer("lights", &block, sizeof block, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    load_shading_inputs(s);
     scene_.triangle_count = static_cast<std::uint32_t>(s.triangles.size());
     scene_.node_count = static_cast<std::uint32_t>(s.nodes.size());
     scene_.light_count = static_cast<std::uint32_t>(s.lights.size());
@@ -248,9 +259,25 @@ class VulkanBackend final : public Backend {
     }
   }
 
-  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes, VkBufferUsageFlags usage) {
+  // Textures and per-triangle material inputs, as texel buffers (RAIO_FLAG_SHADING_INPUTS).
+  void load_shading_inputs(const PreparedScene& s) {
+    auto texels = [&](const char* what, const auto& v, Buffer& buf, TexelView& view) {
+      buf = make_scene_buffer(what, v.data(), v.size() * sizeof(v[0]), kTexels);
+      if (buf) view = TexelView(ctx_, buf);
+    };
+    scene_.pool = make_scene_buffer("texel pool", s.textures.words.data(), s.textures.words.size() * 4, kTexels, 4);
+    if (scene_.pool) scene_.pool_words = TexelView(ctx_, scene_.pool, VK_FORMAT_R32_UINT, 4);
+    texels("texture refs", s.textures.refs, scene_.texture_refs, scene_.texture_ref_texels);
+    texels("shading materials", s.shading_materials, scene_.shading_materials, scene_.shading_material_texels);
+    texels("uvs", s.uvs, scene_.uvs, scene_.uv_texels);
+    texels("colors", s.colors, scene_.colors, scene_.color_texels);
+    texels("tangents", s.tangents, scene_.tangents, scene_.tangent_texels);
+  }
+
+  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes, VkBufferUsageFlags usage,
+                           std::size_t texel_bytes = kTexelBytes) {
     if (bytes == 0) return {};
-    const std::size_t limit = usage == kTexels ? std::size_t(ctx_.limits().maxTexelBufferElements) * kTexelBytes
+    const std::size_t limit = usage == kTexels ? std::size_t(ctx_.limits().maxTexelBufferElements) * texel_bytes
                               : usage == kStorage ? ctx_.limits().maxStorageBufferRange
                                                   : ctx_.limits().maxUniformBufferRange;
     if (bytes > limit)
@@ -307,6 +334,13 @@ class VulkanBackend final : public Backend {
       views[gpu::RAIO_BIND_RAYS_IN_TEXELS] = tile_.ray_texels[p].get();
       views[gpu::RAIO_BIND_HITS_TEXELS] = tile_.hit_texels.get();
       views[gpu::RAIO_BIND_SHADOWS_TEXELS] = tile_.shadow_texels.get();
+      // The pool's R32_UINT view has no dummy of its format: a 1-word pool stands in.
+      views[gpu::RAIO_BIND_TEXEL_POOL] = scene_.pool_words.get() ? scene_.pool_words.get() : dummy_words_.get();
+      views[gpu::RAIO_BIND_SHADING_MATERIALS] = or_dummy_view(scene_.shading_material_texels);
+      views[gpu::RAIO_BIND_TEXTURE_REFS] = or_dummy_view(scene_.texture_ref_texels);
+      views[gpu::RAIO_BIND_UVS] = or_dummy_view(scene_.uv_texels);
+      views[gpu::RAIO_BIND_COLORS] = or_dummy_view(scene_.color_texels);
+      views[gpu::RAIO_BIND_TANGENTS] = or_dummy_view(scene_.tangent_texels);
       VkDescriptorBufferInfo infos[gpu::RAIO_BINDING_COUNT];
       VkWriteDescriptorSet writes[gpu::RAIO_BINDING_COUNT];
       for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b) {
@@ -336,6 +370,9 @@ class VulkanBackend final : public Backend {
     if (rg.aov == kNoBuffer) f &= ~gpu::RAIO_FLAG_WRITE_AOV;
     if (!scene_.has_normals) f &= ~gpu::RAIO_FLAG_HAS_NORMALS;
     if (scene_.node_count == 0) f &= ~gpu::RAIO_FLAG_USE_BVH;
+    if (!scene_.shading_materials || !scene_.uvs) f &= ~gpu::RAIO_FLAG_SHADING_INPUTS;
+    if (!scene_.colors) f &= ~gpu::RAIO_FLAG_HAS_COLORS;
+    if (!scene_.tangents) f &= ~gpu::RAIO_FLAG_HAS_TANGENTS;
     return f;
   }
 
@@ -355,6 +392,12 @@ class VulkanBackend final : public Backend {
     set(rg.rays[1], tile_.rays[1]);
     set(rg.hits, tile_.hits);
     set(rg.shadows, tile_.shadows);
+    set(rg.texel_pool, scene_.pool);
+    set(rg.texture_refs, scene_.texture_refs);
+    set(rg.shading_materials, scene_.shading_materials);
+    set(rg.uvs, scene_.uvs);
+    set(rg.colors, scene_.colors);
+    set(rg.tangents, scene_.tangents);
     return v;
   }
 
@@ -366,7 +409,7 @@ class VulkanBackend final : public Backend {
   VkDescriptorPool dpool_ = VK_NULL_HANDLE;
   VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   Buffer dummy_, camera_, counters_, dispatch_;
-  TexelView dummy_texels_;
+  TexelView dummy_texels_, dummy_words_;
   SceneBuffers scene_;
   TileBuffers tile_;
   bool sets_dirty_ = true;

@@ -41,14 +41,25 @@ RAIO_CONST uint RAIO_BIND_FILM_TEXELS = 14u;     // 1 per pixel
 RAIO_CONST uint RAIO_BIND_RAYS_IN_TEXELS = 15u;  // 3 per RayItem
 RAIO_CONST uint RAIO_BIND_HITS_TEXELS = 16u;     // 1 per HitItem
 RAIO_CONST uint RAIO_BIND_SHADOWS_TEXELS = 17u;  // 3 per ShadowItem
-RAIO_CONST uint RAIO_BINDING_COUNT = 18u;
+// Scene buffers of textured / vertex-coloured scenes (RAIO_FLAG_SHADING_INPUTS; dummies else).
+// Every texture of the scene lives in one pool of 32-bit words addressed by TextureRef.offset,
+// so no descriptor array (and no descriptor indexing, which lavapipe lacks) is needed.
+RAIO_CONST uint RAIO_BIND_TEXEL_POOL = 18u;         // R32_UINT texels: the sRGB table, then images
+RAIO_CONST uint RAIO_BIND_SHADING_MATERIALS = 19u;  // texels: 5 per ShadingMaterial
+RAIO_CONST uint RAIO_BIND_TEXTURE_REFS = 20u;       // texels: 3 per TextureRef
+RAIO_CONST uint RAIO_BIND_UVS = 21u;                // texels: 3 per TriangleUVs
+RAIO_CONST uint RAIO_BIND_COLORS = 22u;             // texels: 3 per TriangleColors
+RAIO_CONST uint RAIO_BIND_TANGENTS = 23u;           // texels: 3 per TriangleTangents
+RAIO_CONST uint RAIO_BINDING_COUNT = 24u;
 
 // Descriptor kind of each binding, for the host's layout and writes.
 RAIO_CONST uint RAIO_KIND_STORAGE = 0u;
 RAIO_CONST uint RAIO_KIND_UNIFORM = 1u;
 RAIO_CONST uint RAIO_KIND_TEXELS = 2u;  // uniform texel buffer, VK_FORMAT_R32G32B32A32_UINT
+RAIO_CONST uint RAIO_KIND_WORDS = 3u;   // uniform texel buffer, VK_FORMAT_R32_UINT
 
 RAIO_FN uint binding_kind(uint b) {
+  if (b == RAIO_BIND_TEXEL_POOL) return RAIO_KIND_WORDS;
   if (b == RAIO_BIND_TRIANGLES || b == RAIO_BIND_NODES || b == RAIO_BIND_MATERIALS || b >= RAIO_BIND_FILM_TEXELS)
     return RAIO_KIND_TEXELS;
   if (b == RAIO_BIND_LIGHTS || b == RAIO_BIND_CAMERA) return RAIO_KIND_UNIFORM;

@@ -15,6 +15,19 @@ RAIO_CONST uint RAIO_FLAG_MT_EPSILON = 1u;   // the paper's Moller-Trumbore with
 RAIO_CONST uint RAIO_FLAG_HAS_NORMALS = 2u;  // TriangleNormals buffer present
 RAIO_CONST uint RAIO_FLAG_USE_BVH = 4u;      // traverse BvhNode[] instead of the flat list
 RAIO_CONST uint RAIO_FLAG_WRITE_AOV = 8u;    // shade writes AovItem for primary hits of sample 0
+// Scene features (shared/shading_inputs.h, shared/sky.h). Each is a specialization constant
+// on Vulkan and a hoisted branch on the CPU: a scene without it runs none of its code.
+RAIO_CONST uint RAIO_FLAG_SHADING_INPUTS = 16u;  // textures or vertex colours: per-hit materials
+RAIO_CONST uint RAIO_FLAG_EMISSIVE = 32u;        // some material emits (Material.emissive_*)
+RAIO_CONST uint RAIO_FLAG_HIT_FILTER = 64u;      // some triangle is alpha-tested or culls its back
+RAIO_CONST uint RAIO_FLAG_SKY = 128u;            // rays that miss see a colour or an environment
+RAIO_CONST uint RAIO_FLAG_HAS_COLORS = 256u;     // TriangleColors buffer present
+RAIO_CONST uint RAIO_FLAG_HAS_TANGENTS = 512u;   // TriangleTangents buffer present
+
+// Triangle.flags
+RAIO_CONST uint RAIO_TRI_ALPHA_MASK = 1u;     // alpha below the material's cutoff lets rays through
+RAIO_CONST uint RAIO_TRI_CULL_BACK = 2u;      // single-sided and open: camera/mirror rays skip its back
+RAIO_CONST uint RAIO_TRI_VARYING = 4u;        // its material varies over it (textures, vertex colours)
 
 // Camera.projection
 RAIO_CONST uint RAIO_CAMERA_PERSPECTIVE = 0u;
@@ -65,7 +78,7 @@ struct Triangle {
   vec3 v1;
   uint material;
   vec3 v2;
-  uint pad;
+  uint flags;  // RAIO_TRI_*
 };
 
 // Per-vertex shading normals, indexed by Triangle.id; uploaded only when the scene has them.
@@ -80,11 +93,11 @@ struct Material {
   vec3 diffuse;  // albedo; the BRDF term is diffuse / pi
   float shininess;
   vec3 specular;  // energy-normalized Phong lobe weight
-  float pad0;
-  vec3 ambient;  // multiplies FrameParams.ambient (the paper's ambient term)
-  float pad1;
+  float emissive_r;  // emitted radiance (glTF emissiveFactor x strength), seen by camera and
+  vec3 ambient;      // mirror rays only: emissive surfaces light nothing (RAIO_FLAG_EMISSIVE)
+  float emissive_g;
   vec3 mirror;  // perfect mirror reflectance, traced to FrameParams.max_depth
-  float pad2;
+  float emissive_b;
 };
 
 // KHR_lights_punctual light, in that extension's units: intensity is candela for point and
@@ -104,13 +117,15 @@ struct Light {
 
 // A pinhole or orthographic camera in the paper's form: the pixel (x, y) maps to the point
 // p0 + du * x + dv * y on the image plane (y grows downwards).
+// cone_width/cone_spread: the ray cone of a pixel (Akenine-Moller et al. 2019), for texture
+// LOD: width at the camera (orthographic: the pixel's size; pinhole: 0) and spread angle.
 struct Camera {
   vec3 eye;
   uint projection;
   vec3 p0;
-  float pad0;
+  float cone_width;
   vec3 du;
-  float pad1;
+  float cone_spread;
   vec3 dv;
   float pad2;
   vec3 forward;
@@ -132,6 +147,94 @@ struct AovItem {
   uint primid;  // Triangle.id, RAIO_NO_HIT (-1 as int) on a miss
   vec3 normal;  // shading normal facing the camera, 0 on a miss
   vec3 albedo;  // material diffuse, 0 on a miss
+};
+
+// Per-vertex texture coordinates of one triangle, indexed by Triangle.id: (TEXCOORD_0.xy,
+// TEXCOORD_1.xy) per vertex. Uploaded only for scenes with RAIO_FLAG_SHADING_INPUTS.
+struct TriangleUVs {
+  vec4 uv0;
+  vec4 uv1;
+  vec4 uv2;
+};
+
+// COLOR_0 (RGBA, 1 where a primitive has none) per vertex, by Triangle.id.
+struct TriangleColors {
+  vec4 c0;
+  vec4 c1;
+  vec4 c2;
+};
+
+// World-space TANGENT (xyz, w = bitangent sign) per vertex, by Triangle.id; zero where a
+// primitive has neither tangents nor a normal map.
+struct TriangleTangents {
+  vec4 t0;
+  vec4 t1;
+  vec4 t2;
+};
+
+RAIO_CONST uint RAIO_NO_TEXTURE = 0xffffffffu;
+
+// The glTF inputs of a material that vary per hit (shared/shading_inputs.h), by material index.
+// Factors are the file's; textures are TextureRef indices or RAIO_NO_TEXTURE.
+struct ShadingMaterial {
+  vec4 base_color;  // baseColorFactor (linear RGBA)
+  vec3 emissive;    // emissiveFactor x KHR_materials_emissive_strength
+  float alpha_cutoff;
+  float metallic;
+  float roughness;
+  float normal_scale;
+  float occlusion_strength;
+  uint base_texture;
+  uint metallic_roughness_texture;
+  uint normal_texture;
+  uint occlusion_texture;
+  uint emissive_texture;
+  uint fixed_fields;  // RAIO_FIXED_*: Phong fields extras.raio sets, kept as Material holds them
+  uint pad0;
+  uint pad1;
+};
+RAIO_CONST uint RAIO_FIXED_DIFFUSE = 1u;
+RAIO_CONST uint RAIO_FIXED_SPECULAR = 2u;
+RAIO_CONST uint RAIO_FIXED_SHININESS = 4u;
+RAIO_CONST uint RAIO_FIXED_AMBIENT = 8u;
+RAIO_CONST uint RAIO_FIXED_MIRROR = 16u;
+
+// TextureRef.sampling bits.
+RAIO_CONST uint RAIO_WRAP_REPEAT = 0u;
+RAIO_CONST uint RAIO_WRAP_CLAMP = 1u;
+RAIO_CONST uint RAIO_WRAP_MIRROR = 2u;
+RAIO_CONST uint RAIO_SAMPLER_WRAP_T_SHIFT = 2u;
+RAIO_CONST uint RAIO_SAMPLER_MAG_LINEAR = 16u;
+RAIO_CONST uint RAIO_SAMPLER_MIN_LINEAR = 32u;
+RAIO_CONST uint RAIO_SAMPLER_MIP_NEAREST = 64u;
+RAIO_CONST uint RAIO_SAMPLER_MIP_LINEAR = 128u;
+RAIO_CONST uint RAIO_SAMPLER_SRGB = 256u;    // RGB channels are sRGB-encoded (colour textures)
+RAIO_CONST uint RAIO_SAMPLER_FLOAT3 = 512u;  // texels are 3 float words (environments), else RGBA8
+
+// One use of an image: where its texels sit in the texel pool, how it is sampled and the
+// KHR_texture_transform applied to its texture coordinates: uv' = (dot(row0, (u, v, 1)),
+// dot(row1, (u, v, 1))).
+struct TextureRef {
+  vec3 row0;
+  uint offset;  // pool index of level 0's first texel (words)
+  vec3 row1;
+  uint size;    // width | height << 16
+  uint levels;  // mip levels stored (1: level 0 only)
+  uint sampling;  // RAIO_WRAP_* (s) | RAIO_WRAP_* << 2 (t) | RAIO_SAMPLER_*
+  uint texcoord;  // 0 or 1
+  float lod_bias;  // 0.5 log2(width height |det of the transform|): the texture's part of the LOD
+};
+
+// What rays that leave the scene see: a colour, or an equirectangular environment (+Y up; the
+// image's centre column looks down -Z) rotated about +Y and scaled. Kept after the lights in
+// their uniform block.
+struct SkyParams {
+  vec3 background;
+  uint environment;  // TextureRef index, RAIO_NO_TEXTURE for the plain colour
+  float rotation_cos;
+  float rotation_sin;
+  float scale;
+  uint pad0;
 };
 
 // Everything a pass needs besides buffers; fits a 128-byte push-constant block.
@@ -168,6 +271,10 @@ static_assert(sizeof(Camera) == 80 && offsetof(Camera, forward) == 64);
 static_assert(sizeof(BvhNode) == 32 && offsetof(BvhNode, bmax) == 16);
 static_assert(sizeof(AovItem) == 32);
 static_assert(sizeof(FrameParams) == 64 && offsetof(FrameParams, ambient) == 48);
+static_assert(sizeof(TriangleUVs) == 48 && sizeof(TriangleColors) == 48 && sizeof(TriangleTangents) == 48);
+static_assert(sizeof(ShadingMaterial) == 80 && offsetof(ShadingMaterial, base_texture) == 48);
+static_assert(sizeof(TextureRef) == 48 && offsetof(TextureRef, levels) == 32);
+static_assert(sizeof(SkyParams) == 32);
 }  // namespace raio::gpu
 #endif
 

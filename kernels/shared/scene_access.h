@@ -13,6 +13,14 @@ struct SceneView {
   const TriangleNormals* normals = nullptr;  // null when the scene has no vertex normals
   const Material* materials = nullptr;
   const Light* lights = nullptr;
+  // Textured / vertex-coloured scenes only (RAIO_FLAG_SHADING_INPUTS), else null.
+  const uint* texel_pool = nullptr;
+  const ShadingMaterial* shading_materials = nullptr;
+  const TextureRef* texture_refs = nullptr;
+  const TriangleUVs* uvs = nullptr;
+  const TriangleColors* colors = nullptr;
+  const TriangleTangents* tangents = nullptr;
+  SkyParams sky{};
 };
 }  // namespace raio::gpu
 #define RAIO_SCENE_PARAMS RAIO_IN(SceneView) scene,
@@ -22,6 +30,18 @@ struct SceneView {
 #define RAIO_NORMALS(i) scene.normals[i]
 #define RAIO_MATERIAL(i) scene.materials[i]
 #define RAIO_LIGHT(i) scene.lights[i]
+#define RAIO_POOL_WORD(i) scene.texel_pool[i]
+#define RAIO_SHADING_MATERIAL(i) scene.shading_materials[i]
+#define RAIO_TEXTURE_REF(i) scene.texture_refs[i]
+#define RAIO_UVS(i) scene.uvs[i]
+#define RAIO_COLORS(i) scene.colors[i]
+#define RAIO_TANGENTS(i) scene.tangents[i]
+#define RAIO_SKY scene.sky
+// For functions that keep the scene parameter for a uniform signature but read nothing of it.
+#define RAIO_SCENE_UNUSED (void)scene;
+#endif
+#ifndef RAIO_SCENE_UNUSED
+#define RAIO_SCENE_UNUSED
 #endif
 
 #if !defined(__cplusplus) && !defined(RAIO_TRIANGLE)

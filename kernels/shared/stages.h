@@ -10,6 +10,8 @@
 #include "ray_offset.h"
 #include "rng.h"
 #include "scene_access.h"
+#include "shading_inputs.h"
+#include "sky.h"
 #include "traverse.h"
 
 RAIO_NAMESPACE_BEGIN
@@ -29,15 +31,6 @@ RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint l
   r.depth = 0u;
   return r;
 }
-
-// What shade knows about a hit point.
-struct SurfacePoint {
-  vec3 p;
-  vec3 ng;  // unit geometric normal, on the side the ray came from
-  vec3 ns;  // unit shading normal, same hemisphere as ng
-  uint material;
-  uint id;
-};
 
 RAIO_FN SurfacePoint surface_at(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(RayItem) ray,
                                 RAIO_IN(HitItem) hit) {
@@ -62,13 +55,33 @@ RAIO_FN SurfacePoint surface_at(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_
   }
   s.material = tri.material;
   s.id = tri.id;
+  s.mat = RAIO_MATERIAL(tri.material);
+  s.cone_width = 0.0f;
   return s;
 }
 
-// Radiance a surface emits towards the viewer without any light: the paper's ambient term.
+// surface_at plus, in scenes whose materials vary per hit, their evaluation at the hit.
+RAIO_FN SurfacePoint shading_point(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam,
+                                   RAIO_IN(RayItem) ray, RAIO_IN(HitItem) hit) {
+  SurfacePoint s = surface_at(RAIO_SCENE_ARGS fp, ray, hit);
+  if ((fp.flags & RAIO_FLAG_SHADING_INPUTS) != 0u)
+    apply_shading_inputs(RAIO_SCENE_ARGS fp.flags, cam, ray, hit, RAIO_TRIANGLE(hit.prim), s);
+  return s;
+}
+
+// Radiance a surface sends towards the viewer without any light: the paper's ambient term,
+// plus what it emits (emissive surfaces light nothing else: they are not lights).
 RAIO_FN vec3 shade_ambient(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(RayItem) ray,
                            RAIO_IN(SurfacePoint) s) {
-  return ray.throughput * RAIO_MATERIAL(s.material).ambient * fp.ambient;
+  RAIO_SCENE_UNUSED
+  if ((fp.flags & RAIO_FLAG_EMISSIVE) != 0u)
+    return ray.throughput * (s.mat.ambient * fp.ambient + material_emissive(s.mat));
+  return ray.throughput * s.mat.ambient * fp.ambient;
+}
+
+// Radiance a ray that hit nothing brings back (RAIO_FLAG_SKY).
+RAIO_FN vec3 shade_miss(RAIO_SCENE_PARAMS RAIO_IN(Camera) cam, RAIO_IN(RayItem) ray) {
+  return ray.throughput * sky_radiance(RAIO_SCENE_ARGS cam, ray.dir);
 }
 
 // The shadow ray towards light li, carrying the radiance it adds if unblocked. A light
@@ -88,7 +101,7 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
   vec3 e = light_incident(l, s.p, wi, dist);
   float cos_s = dot(s.ns, wi);
   if (cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f) return sh;
-  vec3 f = phong_brdf(RAIO_MATERIAL(s.material), s.ns, wi, -ray.dir);
+  vec3 f = phong_brdf(s.mat, s.ns, wi, -ray.dir);
   vec3 rad = ray.throughput * f * e * cos_s;
   if (rad.x <= 0.0f && rad.y <= 0.0f && rad.z <= 0.0f) return sh;
   sh.origin = offset_ray_origin(s.p, s.ng);
@@ -103,9 +116,10 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
 // the path ends here.
 RAIO_FN bool reflection_item(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(RayItem) ray,
                              RAIO_IN(SurfacePoint) s, RAIO_OUT(RayItem) next) {
-  vec3 m = RAIO_MATERIAL(s.material).mirror;
+  RAIO_SCENE_UNUSED
+  vec3 m = s.mat.mirror;
   next = ray;
-  if (ray.depth >= fp.max_depth || (m.x <= 0.0f && m.y <= 0.0f && m.z <= 0.0f)) return false;
+  if (ray_bounce(ray) >= fp.max_depth || (m.x <= 0.0f && m.y <= 0.0f && m.z <= 0.0f)) return false;
   vec3 d = reflect(ray.dir, s.ns);
   // An interpolated normal can send the mirror ray into the surface; fall back to ng.
   if (dot(d, s.ng) <= 0.0f) d = reflect(ray.dir, s.ng);
@@ -113,17 +127,19 @@ RAIO_FN bool reflection_item(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(
   next.dir = normalize(d);
   next.tmax = RAIO_FAR;
   next.throughput = ray.throughput * m;
-  next.depth = ray.depth + 1u;
+  // The cone's width at the mirror travels with the ray (0 outside shading-input scenes).
+  next.depth = pack_depth(ray_bounce(ray) + 1u, s.cone_width);
   return true;
 }
 
 RAIO_FN AovItem aov_item(RAIO_SCENE_PARAMS RAIO_IN(HitItem) hit,
                          RAIO_IN(SurfacePoint) s) {
+  RAIO_SCENE_UNUSED
   AovItem a;
   a.depth = hit.t;
   a.primid = s.id;
   a.normal = s.ns;
-  a.albedo = RAIO_MATERIAL(s.material).diffuse;
+  a.albedo = s.mat.diffuse;
   return a;
 }
 

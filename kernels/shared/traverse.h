@@ -5,6 +5,7 @@
 #include "box_intersect.h"
 #include "layout.h"
 #include "scene_access.h"
+#include "shading_inputs.h"
 #include "triangle_intersect.h"
 
 RAIO_NAMESPACE_BEGIN
@@ -60,12 +61,17 @@ RAIO_FN bool closer_hit(RAIO_SCENE_PARAMS float t, uint i, RAIO_IN(HitItem) hit)
 }
 
 // hit.t must hold the current tmax on entry; it is lowered on every closer hit.
+// flags: the frame's; with RAIO_FLAG_HIT_FILTER a hit must also pass hit_counts (alpha
+// cut-outs, back faces of single-sided surfaces).
 RAIO_FN void list_closest(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 dir,
-                          RAIO_IN(WatertightRay) wr, bool mt_epsilon, RAIO_INOUT(HitItem) hit) {
+                          RAIO_IN(WatertightRay) wr, bool mt_epsilon, uint flags, RAIO_INOUT(HitItem) hit) {
   for (uint i = first; i < first + count; ++i) {
     vec3 tuv;
-    if (intersect_one(RAIO_TRIANGLE(i), wr, org, dir, hit.t * RAIO_T_MARGIN, mt_epsilon, tuv) &&
-        closer_hit(RAIO_SCENE_ARGS tuv.x, i, hit)) {
+    Triangle tri = RAIO_TRIANGLE(i);
+    if (intersect_one(tri, wr, org, dir, hit.t * RAIO_T_MARGIN, mt_epsilon, tuv) &&
+        closer_hit(RAIO_SCENE_ARGS tuv.x, i, hit) &&
+        ((flags & RAIO_FLAG_HIT_FILTER) == 0u || (tri.flags & (RAIO_TRI_ALPHA_MASK | RAIO_TRI_CULL_BACK)) == 0u ||
+         hit_counts(RAIO_SCENE_ARGS flags, tri, dir, tuv.y, tuv.z, true))) {
       hit.t = tuv.x;
       hit.u = tuv.y;
       hit.v = tuv.z;
@@ -75,10 +81,14 @@ RAIO_FN void list_closest(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, ve
 }
 
 RAIO_FN bool list_any(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 dir,
-                      RAIO_IN(WatertightRay) wr, bool mt_epsilon, float tmax) {
+                      RAIO_IN(WatertightRay) wr, bool mt_epsilon, uint flags, float tmax) {
   for (uint i = first; i < first + count; ++i) {
     vec3 tuv;
-    if (intersect_one(RAIO_TRIANGLE(i), wr, org, dir, tmax, mt_epsilon, tuv)) return true;
+    Triangle tri = RAIO_TRIANGLE(i);
+    if (intersect_one(tri, wr, org, dir, tmax, mt_epsilon, tuv) &&
+        ((flags & RAIO_FLAG_HIT_FILTER) == 0u || (tri.flags & RAIO_TRI_ALPHA_MASK) == 0u ||
+         hit_counts(RAIO_SCENE_ARGS flags, tri, dir, tuv.y, tuv.z, false)))
+      return true;
   }
   return false;
 }
@@ -86,7 +96,7 @@ RAIO_FN bool list_any(RAIO_SCENE_PARAMS uint first, uint count, vec3 org, vec3 d
 // Node convention: interior nodes have count == 0 and children at child_or_first and
 // child_or_first + 1; leaves hold triangles [child_or_first, child_or_first + count).
 RAIO_FN void bvh_closest(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(WatertightRay) wr,
-                         bool mt_epsilon, RAIO_INOUT(HitItem) hit) {
+                         bool mt_epsilon, uint flags, RAIO_INOUT(HitItem) hit) {
   vec3 inv = safe_inverse(dir);
   uint stack[RAIO_BVH_STACK];
   int sp = 0;
@@ -95,7 +105,7 @@ RAIO_FN void bvh_closest(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(Watertigh
   while (true) {
     BvhNode n = RAIO_NODE(node);
     if (n.count > 0u) {
-      list_closest(RAIO_SCENE_ARGS n.child_or_first, n.count, org, dir, wr, mt_epsilon, hit);
+      list_closest(RAIO_SCENE_ARGS n.child_or_first, n.count, org, dir, wr, mt_epsilon, flags, hit);
     } else {
       uint l = n.child_or_first;
       uint r = l + 1u;
@@ -136,7 +146,7 @@ RAIO_FN void bvh_closest(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(Watertigh
 }
 
 RAIO_FN bool bvh_any(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(WatertightRay) wr,
-                     bool mt_epsilon, float tmax) {
+                     bool mt_epsilon, uint flags, float tmax) {
   vec3 inv = safe_inverse(dir);
   uint stack[RAIO_BVH_STACK];
   int sp = 0;
@@ -147,7 +157,7 @@ RAIO_FN bool bvh_any(RAIO_SCENE_PARAMS vec3 org, vec3 dir, RAIO_IN(WatertightRay
     BvhNode n = RAIO_NODE(stack[sp]);
     if (intersect_box(org, inv, n.bmin, n.bmax, tmax * RAIO_T_MARGIN) < 0.0f) continue;
     if (n.count > 0u) {
-      if (list_any(RAIO_SCENE_ARGS n.child_or_first, n.count, org, dir, wr, mt_epsilon, tmax))
+      if (list_any(RAIO_SCENE_ARGS n.child_or_first, n.count, org, dir, wr, mt_epsilon, flags, tmax))
         return true;
     } else {
       stack[sp] = n.child_or_first;
@@ -170,17 +180,17 @@ RAIO_FN HitItem trace_closest(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, vec3 or
   WatertightRay wr = watertight_setup(dir);
   bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
   if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u)
-    bvh_closest(RAIO_SCENE_ARGS org, dir, wr, mt, hit);
+    bvh_closest(RAIO_SCENE_ARGS org, dir, wr, mt, fp.flags, hit);
   else
-    list_closest(RAIO_SCENE_ARGS 0u, fp.triangle_count, org, dir, wr, mt, hit);
+    list_closest(RAIO_SCENE_ARGS 0u, fp.triangle_count, org, dir, wr, mt, fp.flags, hit);
   return hit;
 }
 
 RAIO_FN bool trace_any(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, vec3 org, vec3 dir, float tmax) {
   WatertightRay wr = watertight_setup(dir);
   bool mt = (fp.flags & RAIO_FLAG_MT_EPSILON) != 0u;
-  if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u) return bvh_any(RAIO_SCENE_ARGS org, dir, wr, mt, tmax);
-  return list_any(RAIO_SCENE_ARGS 0u, fp.triangle_count, org, dir, wr, mt, tmax);
+  if ((fp.flags & RAIO_FLAG_USE_BVH) != 0u) return bvh_any(RAIO_SCENE_ARGS org, dir, wr, mt, fp.flags, tmax);
+  return list_any(RAIO_SCENE_ARGS 0u, fp.triangle_count, org, dir, wr, mt, fp.flags, tmax);
 }
 
 RAIO_NAMESPACE_END
