@@ -58,6 +58,7 @@ JsonFacts scan_json(std::string_view text);
 // exist as far as tinygltf can tell.
 struct FileGrant {
   std::map<std::string, std::filesystem::path> files;
+  std::map<int, std::string> refused_images;  // image index -> why its file was not granted
 };
 // Resolves an external buffer URI per glTF 2.0 section 3.6.1.1 (an RFC 3986 relative
 // reference, percent-decoded) inside base_dir; fails naming the URI when it leaves the folder
@@ -72,9 +73,9 @@ void grant_buffers(const JsonFacts& facts, const std::filesystem::path& base_dir
                    const std::string& tinygltf_base, bool glb, bool allow_external, FileGrant& grant);
 // Image files: each external image URI is resolved like a buffer's (inside base_dir unless
 // allow_external, a regular file, at most kMaxImageFileBytes); those that pass are granted,
-// the others become one warning each (the material keeps its factor).
+// the others are recorded in grant.refused_images (a warning when a material uses them).
 void grant_images(const JsonFacts& facts, const std::filesystem::path& base_dir, const std::string& tinygltf_base,
-                  bool allow_external, FileGrant& grant, std::vector<std::string>& warnings);
+                  bool allow_external, FileGrant& grant);
 // tinygltf file-system callbacks that read only what grant holds.
 tinygltf::FsCallbacks granted_fs(FileGrant& grant);
 
@@ -100,7 +101,7 @@ struct TextureSlot {
 // Images decoded once, pooled once per (image, colour space, mipmapped), a TextureRef per use.
 class TextureBinder {
  public:
-  TextureBinder(const tinygltf::Model& model, Scene& scene);
+  TextureBinder(const tinygltf::Model& model, Scene& scene, const std::map<int, std::string>& refused);
   // The TextureRef index for slot (srgb: a colour texture), or RAIO_NO_TEXTURE after a warning
   // when its image cannot be used. Fails on an index or sampler that does not exist and on
   // sampler enums glTF does not define.
@@ -120,6 +121,7 @@ class TextureBinder {
   std::vector<Decoded> images_;
   std::map<std::tuple<int, bool, bool>, PooledImage> pooled_;
   std::set<int> warned_textures_;
+  std::map<int, std::string> refused_;
   bool uses_texcoord1_ = false;
 };
 // tinygltf image callback: keeps the encoded bytes (see gltf_texture.cpp).
@@ -147,6 +149,7 @@ gpu::Light map_light(const tinygltf::Light& light, int index, const glm::dmat4& 
 struct BuildOptions {
   int scene = -1;          // GltfOptions::scene
   bool quantized = false;  // the file uses KHR_mesh_quantization: integer attribute types allowed
+  std::map<int, std::string> refused_images;  // FileGrant::refused_images
 };
 void build_scene(const tinygltf::Model& model, Scene& scene, const BuildOptions& options);
 

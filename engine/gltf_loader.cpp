@@ -127,15 +127,15 @@ void check_extensions(const gltf::JsonFacts& facts) {
 }
 
 Scene finish(bool ok, const std::string& err, const std::string& warn, const tinygltf::Model& model,
-             const std::string& where, const gltf::JsonFacts& facts, std::vector<std::string> early_warnings,
+             const std::string& where, const gltf::JsonFacts& facts, const gltf::FileGrant& grant,
              const GltfOptions& options) {
   if (!ok) fail("invalid glTF: " + (err.empty() ? std::string("tinygltf failed") : one_line(err)));
   Scene scene;
   scene.source = where;
-  scene.warnings = std::move(early_warnings);
   add_warnings(warn, scene.warnings);
   gltf::BuildOptions bo;
   bo.scene = options.scene;
+  bo.refused_images = grant.refused_images;
   for (const std::string& e : facts.extensions_used) bo.quantized |= e == "KHR_mesh_quantization";
   for (const std::string& e : facts.extensions_required) bo.quantized |= e == "KHR_mesh_quantization";
   gltf::build_scene(model, scene, bo);
@@ -176,8 +176,7 @@ Scene parse_text(std::string_view text, const std::string& where,
   gltf::FileGrant grant;
   const std::string base = tinygltf_base(base_dir);
   gltf::grant_buffers(facts, base_dir, base, false, options.allow_external_uris, grant);
-  std::vector<std::string> early;
-  gltf::grant_images(facts, base_dir, base, options.allow_external_uris, grant, early);
+  gltf::grant_images(facts, base_dir, base, options.allow_external_uris, grant);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(gltf::keep_encoded_image, nullptr);
   loader.SetFsCallbacks(gltf::granted_fs(grant));
@@ -190,7 +189,7 @@ Scene parse_text(std::string_view text, const std::string& where,
   }
   const bool ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
                                              static_cast<unsigned int>(text.size()), base);
-  return finish(ok, err, warn, model, where, facts, std::move(early), options);
+  return finish(ok, err, warn, model, where, facts, grant, options);
 }
 
 Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
@@ -201,8 +200,7 @@ Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
   gltf::FileGrant grant;
   const std::string base = tinygltf_base(base_dir);
   gltf::grant_buffers(facts, base_dir, base, true, options.allow_external_uris, grant);
-  std::vector<std::string> early;
-  gltf::grant_images(facts, base_dir, base, options.allow_external_uris, grant, early);
+  gltf::grant_images(facts, base_dir, base, options.allow_external_uris, grant);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(gltf::keep_encoded_image, nullptr);
   loader.SetFsCallbacks(gltf::granted_fs(grant));
@@ -230,7 +228,7 @@ Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
   }
   const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                               static_cast<unsigned int>(bytes.size()), base);
-  return finish(ok, err, warn, model, where, facts, std::move(early), options);
+  return finish(ok, err, warn, model, where, facts, grant, options);
 }
 
 Scene parse_bytes(std::span<const unsigned char> bytes, const std::string& where, const std::string& ext,

@@ -42,7 +42,8 @@ bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::st
   return true;
 }
 
-TextureBinder::TextureBinder(const tinygltf::Model& model, Scene& scene) : model_(model), scene_(scene) {
+TextureBinder::TextureBinder(const tinygltf::Model& model, Scene& scene, const std::map<int, std::string>& refused)
+    : model_(model), scene_(scene), refused_(refused) {
   images_.resize(model.images.size());
 }
 
@@ -76,7 +77,9 @@ const Rgba8Image* TextureBinder::image(int i) {
   } else if (img.width == -1 && !img.image.empty()) {
     bytes = img.image;
   } else {
-    warn_image(i, "could not be read (missing, outside the asset's folder, or refused)");
+    auto r = refused_.find(i);
+    scene_.warnings.push_back((r != refused_.end() ? r->second : image_label(i) + " could not be read") +
+                              ": materials using it keep their factors alone");
     return nullptr;
   }
   std::string why;

@@ -233,7 +233,7 @@ void grant_buffers(const JsonFacts& facts, const fs::path& base_dir, const std::
 }
 
 void grant_images(const JsonFacts& facts, const fs::path& base_dir, const std::string& tinygltf_base,
-                  bool allow_external, FileGrant& grant, std::vector<std::string>& warnings) {
+                  bool allow_external, FileGrant& grant) {
   for (const ImageRef& im : facts.images) {
     const std::string label = "image " + std::to_string(im.index) + " uri '" + im.uri + "'";
     try {
@@ -249,7 +249,7 @@ void grant_images(const JsonFacts& facts, const fs::path& base_dir, const std::s
       auto [it, fresh] = grant.files.try_emplace(key, file);
       if (!fresh && it->second != file) fail(label + " collides with another file's uri");
     } catch (const Problem& p) {
-      warnings.push_back(std::string(p.what()) + ": materials using it keep their factors alone");
+      grant.refused_images[im.index] = p.what();
     }
   }
 }

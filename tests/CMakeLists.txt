@@ -6,7 +6,9 @@ include(GoogleTest)
 file(GLOB RAIO_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(raio_test_support STATIC ${RAIO_TEST_SUPPORT})
 target_include_directories(raio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu raio_vulkan raio_scenes GTest::gtest nlohmann_json::nlohmann_json)
+# OpenImageIO: tests write the texture and environment images they load.
+target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu raio_vulkan raio_scenes GTest::gtest nlohmann_json::nlohmann_json
+  OpenImageIO::OpenImageIO)
 target_compile_definitions(raio_test_support PUBLIC
   RAIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   RAIO_BINARY_DIR="${CMAKE_BINARY_DIR}"

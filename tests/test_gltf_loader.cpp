@@ -441,7 +441,7 @@ TEST(GltfLoader, MaterialsFollowDocsMaterialsMd) {
   EXPECT_EQ(d.shininess, def.shininess);
 }
 
-TEST(GltfLoader, TexturesAreIgnoredWithOneWarning) {
+TEST(GltfLoader, MissingImageIsOneWarningAndFactorsStay) {
   GltfWriter w;
   int pos = w.add_vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
   w.doc()["images"] = {{{"uri", "missing.png"}}};
@@ -454,8 +454,13 @@ TEST(GltfLoader, TexturesAreIgnoredWithOneWarning) {
   w.add_node({{"mesh", w.add_mesh(json::array({p1, p2}))}});
   Scene s = load(w);
   int warned = 0;
-  for (const auto& msg : s.warnings) warned += msg.find("textures are not supported") != std::string::npos;
+  for (const auto& msg : s.warnings)
+    warned += msg.find("image 0") != std::string::npos && msg.find("missing.png") != std::string::npos;
   EXPECT_EQ(warned, 1);
+  // Both materials keep their factors: no texture bound, nothing varies per hit.
+  ASSERT_EQ(s.shading_materials.size(), 0u);
+  EXPECT_TRUE(s.textures.refs.empty());
+  for (const auto& t : s.triangles) EXPECT_EQ(t.flags & raio::gpu::RAIO_TRI_VARYING, 0u);
 }
 
 TEST(GltfLoader, DegenerateAndNonFiniteTrianglesAreDroppedAndCounted) {

@@ -61,6 +61,8 @@ class Builder:
                  mirror=(0.0, 0.0, 0.0)):
         self.doc["materials"].append({
             "name": name,
+            # The paper's renderer culls nothing: every face is seen from both sides.
+            "doubleSided": True,
             "pbrMetallicRoughness": {"baseColorFactor": list(diffuse) + [1.0],
                                      "metallicFactor": 0.0,
                                      "roughnessFactor": 0.4 if any(specular) else 1.0},
