@@ -101,7 +101,8 @@ struct TextureSlot {
 // Images decoded once, pooled once per (image, colour space, mipmapped), a TextureRef per use.
 class TextureBinder {
  public:
-  TextureBinder(const tinygltf::Model& model, Scene& scene, const std::map<int, std::string>& refused);
+  TextureBinder(const tinygltf::Model& model, Scene& scene, const std::map<int, std::string>& refused,
+                bool enabled = true);
   // The TextureRef index for slot (srgb: a colour texture), or RAIO_NO_TEXTURE after a warning
   // when its image cannot be used. Fails on an index or sampler that does not exist and on
   // sampler enums glTF does not define.
@@ -122,6 +123,7 @@ class TextureBinder {
   std::map<std::tuple<int, bool, bool>, PooledImage> pooled_;
   std::set<int> warned_textures_;
   std::map<int, std::string> refused_;
+  bool enabled_ = true;
   bool uses_texcoord1_ = false;
 };
 // tinygltf image callback: keeps the encoded bytes (see gltf_texture.cpp).
@@ -150,6 +152,7 @@ struct BuildOptions {
   int scene = -1;          // GltfOptions::scene
   bool quantized = false;  // the file uses KHR_mesh_quantization: integer attribute types allowed
   std::map<int, std::string> refused_images;  // FileGrant::refused_images
+  bool textures = true;                       // GltfOptions::textures
 };
 void build_scene(const tinygltf::Model& model, Scene& scene, const BuildOptions& options);
 

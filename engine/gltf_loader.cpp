@@ -136,6 +136,7 @@ Scene finish(bool ok, const std::string& err, const std::string& warn, const tin
   gltf::BuildOptions bo;
   bo.scene = options.scene;
   bo.refused_images = grant.refused_images;
+  bo.textures = options.textures;
   for (const std::string& e : facts.extensions_used) bo.quantized |= e == "KHR_mesh_quantization";
   for (const std::string& e : facts.extensions_required) bo.quantized |= e == "KHR_mesh_quantization";
   gltf::build_scene(model, scene, bo);

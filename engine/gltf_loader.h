@@ -43,6 +43,8 @@ struct GltfOptions {
   bool allow_external_uris = false;
   // Which of the file's scenes to load (--scene N); -1: the default scene (or scene 0).
   int scene = -1;
+  // Decode and bind textures; false: every material keeps its factors (--no-textures).
+  bool textures = true;
 };
 
 // .gltf or .glb, told apart by the GLB magic bytes rather than the file name.

@@ -217,7 +217,7 @@ std::vector<glm::vec4> generate_tangents(const PrimitiveData& d, const std::vect
 class Walker {
  public:
   Walker(const tinygltf::Model& model, Scene& scene, const BuildOptions& options)
-      : model_(model), scene_(scene), options_(options), textures_(model, scene, options.refused_images) {}
+      : model_(model), scene_(scene), options_(options), textures_(model, scene, options.refused_images, options.textures) {}
 
   void run() {
     std::vector<int> roots = root_nodes();

@@ -42,8 +42,9 @@ bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::st
   return true;
 }
 
-TextureBinder::TextureBinder(const tinygltf::Model& model, Scene& scene, const std::map<int, std::string>& refused)
-    : model_(model), scene_(scene), refused_(refused) {
+TextureBinder::TextureBinder(const tinygltf::Model& model, Scene& scene, const std::map<int, std::string>& refused,
+                             bool enabled)
+    : model_(model), scene_(scene), refused_(refused), enabled_(enabled) {
   images_.resize(model.images.size());
 }
 
@@ -96,7 +97,7 @@ void TextureBinder::warn_image(int i, const std::string& why) {
 }
 
 std::uint32_t TextureBinder::bind(const TextureSlot& slot, bool srgb, const std::string& label) {
-  if (slot.index < 0) return gpu::RAIO_NO_TEXTURE;
+  if (slot.index < 0 || !enabled_) return gpu::RAIO_NO_TEXTURE;
   if (std::size_t(slot.index) >= model_.textures.size())
     fail(label + " names texture " + std::to_string(slot.index) + ", which does not exist");
   const tinygltf::Texture& tex = model_.textures[std::size_t(slot.index)];

@@ -61,7 +61,9 @@ void add_tracks(std::vector<TraceTrack>& tracks, const std::vector<ConfigTimings
 }
 
 ProfileOutput run_stage_profile(const ProfileOptions& o) {
-  Scene scene = load_scene_spec(o.scene);
+  GltfOptions gltf;
+  gltf.textures = !o.no_textures;
+  Scene scene = load_scene_spec(o.scene, gltf);
   RenderJob job = make_render_job(scene, o.settings);
   std::vector<Engine> engines = engines_for(o);
   RunOptions ro;
@@ -198,6 +200,7 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "CPU thread counts to compare (default: 1 and all)")->delimiter(',');
   cmd->add_option("--device", o->device, "Vulkan device index or name");
   cmd->add_flag("--validation", o->validation, "Enable Vulkan validation; fail on any message");
+  cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures (materials keep their factors)");
   auto* runs = cmd->add_option("--runs", o->runs, "Timed frames per configuration (accuracy: 2, stability: 1)")
                    ->capture_default_str();
   cmd->add_option("--warmup", o->warmup, "Untimed frames first")->capture_default_str();

@@ -13,6 +13,7 @@
 namespace raio::app {
 
 struct ProfileOptions {
+  bool no_textures = false;  // load glTF materials with their factors only (texture cost figures)
   std::string scene = "paper:f9";
   RenderSettings settings;  // width, height, spp, depth, seed, method, accel
   std::vector<std::string> backends;  // empty: cpu, plus vulkan when a device exists

@@ -37,6 +37,7 @@ struct RenderOptions {
   std::string tonemap = "clamp";
   float exposure = 0.0f;
   int scene_index = -1;
+  bool no_textures = false;
 };
 
 // "v" or "r,g,b": finite numbers, for colour options.
@@ -103,6 +104,7 @@ void run(const RenderOptions& o) {
   GltfOptions gltf;
   gltf.allow_external_uris = o.allow_external_uris;
   gltf.scene = o.scene_index;
+  gltf.textures = !o.no_textures;
   Scene scene = load_scene_spec(o.scene, gltf);
   if (!o.quiet)
     for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
@@ -187,6 +189,7 @@ void add_render_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
       ->capture_default_str();
+  cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures: materials keep their factors");
   cmd->add_option("--scene", o->scene_index, "Scene of a multi-scene glTF file (-1: its default scene)")
       ->capture_default_str();
   cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
