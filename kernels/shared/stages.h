@@ -103,7 +103,10 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
   if (cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f) return sh;
   vec3 f = phong_brdf(s.mat, s.ns, wi, -ray.dir);
   vec3 rad = ray.throughput * f * e * cos_s;
-  if (rad.x <= 0.0f && rad.y <= 0.0f && rad.z <= 0.0f) return sh;
+  // Below 1e-30 counts as nothing: a GPU flushes denormals to zero (lavapipe does), a CPU
+  // keeps them, and a tested-or-not shadow ray would then differ between backends (a metal's
+  // lobe pow(c, 1000) underflows there).
+  if (rad.x <= 1.0e-30f && rad.y <= 1.0e-30f && rad.z <= 1.0e-30f) return sh;
   sh.origin = offset_ray_origin(s.p, s.ng);
   sh.dir = wi;
   // Stop short of a point light by a relative margin: nothing lies behind it that matters.
