@@ -125,7 +125,10 @@ MappedMaterial map_material(const tinygltf::Material& mat, int index, TextureBin
   const double s = alpha > 0.0 ? 2.0 / (alpha * alpha) - 2.0 : double(max_shininess);
   m.shininess = static_cast<float>(std::clamp(s, double(min_shininess), double(max_shininess)));
   m.mirror = roughness <= mirror_roughness ? base * metallic : glm::vec3(0.0f);
-  m.ambient = m.diffuse;
+  // The ambient term reflects the frame's ambient light with the whole BRDF's albedo: the
+  // diffuse part plus the glossy lobe's (energy-normalized, so its weight); a mirror's lobe
+  // is its traced reflection instead. So a rough metal under --ambient env is not black.
+  m.ambient = m.mirror == glm::vec3(0.0f) ? m.diffuse + m.specular : m.diffuse;
 
   MappedMaterial mm;
   mm.inputs = no_textures();

@@ -30,6 +30,10 @@ nlohmann::json stats_json(const RenderJob& job, const RenderResult& r) {
   // Bytes of texels, mip levels included (the 1 KiB sRGB table is not counted).
   j["textures"] = {{"count", p.textures.refs.size()}, {"texel_bytes", p.textures.texel_bytes()},
                    {"pool_bytes", p.textures.words.size() * 4}, {"shading_input_bytes", inputs}};
+  // Which of the per-scene kernel features this scene switched on (each a specialization
+  // constant on Vulkan): a scene without them runs the kernels untextured scenes always ran.
+  j["features"] = {{"shading_inputs", p.varying}, {"hit_filter", p.hit_filter}, {"emissive", p.emissive},
+                   {"sky", p.has_sky}, {"vertex_colors", !p.colors.empty()}, {"tangents", !p.tangents.empty()}};
   if (job.prepared.uses_bvh)
     j["bvh"] = {{"build_ms", job.prepared.bvh.build_ms}, {"nodes", job.prepared.bvh.nodes},
                 {"leaves", job.prepared.bvh.leaves}, {"depth", job.prepared.bvh.depth},

@@ -420,13 +420,14 @@ TEST(GltfLoader, MaterialsFollowDocsMaterialsMd) {
   EXPECT_TRUE(near(a.specular, {0.23f, 0.18f, 0.13f}));
   EXPECT_NEAR(a.shininess, 30.0f, 1e-4f);
   EXPECT_TRUE(near(a.mirror, {0, 0, 0}));
-  EXPECT_TRUE(near(a.ambient, a.diffuse));
+  EXPECT_TRUE(near(a.ambient, a.diffuse + a.specular));  // no mirror: the lobe's weight too
   // A smooth metal: no diffuse, mirror = base, shininess clamped to 10000.
   const auto& b = s.materials[s.triangles[1].material];
   EXPECT_TRUE(near(b.diffuse, {0, 0, 0}));
   EXPECT_TRUE(near(b.mirror, {0.9f, 0.8f, 0.7f}));
   EXPECT_TRUE(near(b.specular, {0.9f, 0.8f, 0.7f}));
   EXPECT_FLOAT_EQ(b.shininess, 10000.0f);
+  EXPECT_TRUE(near(b.ambient, {0, 0, 0}));  // a mirror's reflection is traced, not ambient
   // extras.raio overrides every field exactly.
   const auto& c = s.materials[s.triangles[2].material];
   EXPECT_TRUE(near(c.ambient, {0.1f, 0.2f, 0.3f}));

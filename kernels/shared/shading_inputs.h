@@ -132,7 +132,11 @@ RAIO_FN void apply_shading_inputs(RAIO_SCENE_PARAMS uint flags, RAIO_IN(Camera) 
     s.mat.shininess = (a2 > 0.0f) ? clamp(2.0f / a2 - 2.0f, 1.0f, 10000.0f) : 10000.0f;
   }
   if ((fixed_fields & RAIO_FIXED_MIRROR) == 0u) s.mat.mirror = (rough <= 0.05f) ? rgb * metal : vec3(0.0f);
-  if ((fixed_fields & RAIO_FIXED_AMBIENT) == 0u) s.mat.ambient = diffuse * occlusion;
+  // As the loader's mapping: diffuse plus the glossy lobe's weight unless the point mirrors.
+  if ((fixed_fields & RAIO_FIXED_AMBIENT) == 0u) {
+    bool mirrors = s.mat.mirror.x > 0.0f || s.mat.mirror.y > 0.0f || s.mat.mirror.z > 0.0f;
+    s.mat.ambient = (mirrors ? diffuse : diffuse + s.mat.specular) * occlusion;
+  }
   if (sm.emissive_texture != RAIO_NO_TEXTURE) {
     vec4 e = texel[3];
     s.mat.emissive_r = sm.emissive.x * e.x;
