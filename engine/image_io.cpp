@@ -4,12 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <random>
+#include <cstdio>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "error.h"
+#include "temp_file.h"
 
 namespace raio {
 namespace fs = std::filesystem;
@@ -24,23 +25,7 @@ std::string lower_ext(const fs::path& p) {
 }
 }  // namespace
 
-void check_writable_file(const fs::path& path) {
-  const std::string where = path.string();
-  fs::path dir = path.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error(where, "output folder '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0) throw Error(where, "output folder '" + dir.string() + "' is not writable");
-  if (fs::is_directory(path, ec)) throw Error(where, "is a folder");
-  // Permission bits do not tell everything (root, read-only mounts, /proc): create and remove
-  // a probe file where the temporary image will go, so the render never starts in vain.
-  const fs::path probe = dir / ("." + path.filename().string() + ".probe");
-  {
-    std::ofstream f(probe);
-    if (!f) throw Error(where, "cannot create files in folder '" + dir.string() + "'");
-  }
-  fs::remove(probe, ec);
-}
+void check_writable_file(const fs::path& path) { probe_folder(path); }
 
 ImageFormat check_output_path(const fs::path& path, const std::vector<std::string>& aovs) {
   const std::string where = path.string();
@@ -68,77 +53,175 @@ unsigned char linear_to_srgb8(float v) {
   return static_cast<unsigned char>(std::lround(s * 255.0f));
 }
 
-void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs) {
-  const ImageFormat fmt = check_output_path(path, aovs);
-  const std::string where = path.string();
-  const int w = int(r.width), h = int(r.height);
-  const std::size_t n = std::size_t(w) * std::size_t(h);
+struct ImageWriter::State {
+  fs::path path;
+  std::string where;
+  ImageFormat fmt = ImageFormat::png;
+  std::uint32_t width = 0, height = 0;
+  bool albedo = false, normal = false, depth = false, primid = false, aov = false;
+  int channels = 3;
+  std::unique_ptr<TempFile> temp;
+  FILE* file = nullptr;  // the temporary's descriptor, for OIIO's IOProxy
+  std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
+  std::unique_ptr<OIIO::ImageOutput> out;
+  std::uint32_t band_rows = 1;
+  std::vector<float> band_f;          // EXR: band_rows x width x channels
+  std::vector<unsigned char> band_u;  // PNG
+  std::uint64_t next = 0;             // pixels received
+  std::uint32_t band_y = 0;           // first row of the band being filled
+  bool finished = false;
 
-  // Temporary name keeps the extension: OIIO picks the format from it.
-  std::random_device rd;
-  const fs::path tmp = path.parent_path() /
-                       ("." + path.stem().string() + ".tmp" + std::to_string(rd() % 1000000) + path.extension().string());
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) throw Error(where, "OpenImageIO cannot write this format: " + OIIO::geterror());
-
-  bool ok = false;
-  if (fmt == ImageFormat::png) {
-    OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    std::vector<unsigned char> px(n * 3);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) px[i * 3 + std::size_t(c)] = linear_to_srgb8(r.image[i][c]);
-    ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, px.data());
-  } else {
-    std::vector<std::string> names = {"R", "G", "B"};
-    auto has = [&](const char* a) { return std::find(aovs.begin(), aovs.end(), a) != aovs.end(); };
-    if (!aovs.empty() && r.aov.size() != n) throw Error(where, "AOVs requested but the render kept none");
-    if (has("albedo")) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
-    if (has("normal")) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-    if (has("depth")) names.push_back("Z");
-    // Float, exact for ids below 2^24; -1 marks a miss.
-    if (has("primid")) names.push_back("primid");
-    const int nc = int(names.size());
-    OIIO::ImageSpec spec(w, h, nc, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = names;
-    spec.attribute("oiio:ColorSpace", "Linear");
-    std::vector<float> px(n * std::size_t(nc));
-    for (std::size_t i = 0; i < n; ++i) {
-      float* p = &px[i * std::size_t(nc)];
-      int c = 0;
-      p[c++] = r.image[i].x;
-      p[c++] = r.image[i].y;
-      p[c++] = r.image[i].z;
-      if (has("albedo")) {
-        p[c++] = r.aov[i].albedo.x;
-        p[c++] = r.aov[i].albedo.y;
-        p[c++] = r.aov[i].albedo.z;
-      }
-      if (has("normal")) {
-        p[c++] = r.aov[i].normal.x;
-        p[c++] = r.aov[i].normal.y;
-        p[c++] = r.aov[i].normal.z;
-      }
-      if (has("depth")) p[c++] = r.aov[i].depth;
-      if (has("primid")) p[c++] = r.aov[i].primid == gpu::RAIO_NO_HIT ? -1.0f : float(r.aov[i].primid);
-    }
-    ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, px.data());
+  // Unfinished (an exception, a failed render, a throwing constructor): keep nothing on disk.
+  ~State() {
+    out.reset();
+    proxy.reset();
+    if (file) std::fclose(file);
+    temp.reset();
   }
-  const std::string err = ok ? std::string() : out->geterror();
-  ok = out->close() && ok;
-  out.reset();
-  std::error_code ec;
-  if (!ok) {
-    fs::remove(tmp, ec);
-    std::string msg = err.empty() ? "write failed" : err;
+
+  [[noreturn]] void fail_oiio(const std::string& fallback) {
+    std::string msg = out ? out->geterror() : std::string();
+    if (msg.empty()) msg = OIIO::geterror();
+    if (msg.empty()) msg = fallback;
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw Error(where, msg);
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(where, "cannot rename the finished image into place: " + ec.message());
+
+  void put(std::size_t at, const glm::vec3& c, const gpu::AovItem* a) {
+    if (fmt == ImageFormat::png) {
+      unsigned char* p = &band_u[at * 3];
+      for (int k = 0; k < 3; ++k) p[k] = linear_to_srgb8(c[k]);
+      return;
+    }
+    float* p = &band_f[at * std::size_t(channels)];
+    int k = 0;
+    p[k++] = c.x;
+    p[k++] = c.y;
+    p[k++] = c.z;
+    if (albedo) {
+      p[k++] = a->albedo.x;
+      p[k++] = a->albedo.y;
+      p[k++] = a->albedo.z;
+    }
+    if (normal) {
+      p[k++] = a->normal.x;
+      p[k++] = a->normal.y;
+      p[k++] = a->normal.z;
+    }
+    if (depth) p[k++] = a->depth;
+    // Float, exact for ids below 2^24; -1 marks a miss.
+    if (primid) p[k++] = a->primid == gpu::RAIO_NO_HIT ? -1.0f : float(a->primid);
   }
+
+  void flush_rows(std::uint32_t rows) {
+    const void* data = fmt == ImageFormat::png ? static_cast<const void*>(band_u.data()) : band_f.data();
+    const OIIO::TypeDesc type = fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT;
+    if (!out->write_scanlines(int(band_y), int(band_y + rows), 0, type, data)) fail_oiio("write failed");
+    band_y += rows;
+  }
+};
+
+ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_t height,
+                         const std::vector<std::string>& aovs)
+    : s_(std::make_unique<State>()) {
+  State& s = *s_;
+  s.path = path;
+  s.where = path.string();
+  s.fmt = check_output_path(path, aovs);
+  s.width = width;
+  s.height = height;
+  auto has = [&](const char* a) { return std::find(aovs.begin(), aovs.end(), a) != aovs.end(); };
+  s.albedo = has("albedo");
+  s.normal = has("normal");
+  s.depth = has("depth");
+  s.primid = has("primid");
+  s.aov = !aovs.empty();
+
+  std::vector<std::string> names = {"R", "G", "B"};
+  if (s.albedo) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+  if (s.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
+  if (s.depth) names.push_back("Z");
+  if (s.primid) names.push_back("primid");
+  s.channels = int(names.size());
+  OIIO::ImageSpec spec(int(width), int(height), s.channels,
+                       s.fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  if (s.fmt == ImageFormat::png) {
+    spec.attribute("oiio:ColorSpace", "sRGB");
+  } else {
+    spec.channelnames = names;
+    spec.attribute("oiio:ColorSpace", "Linear");
+  }
+  s.band_rows = std::uint32_t(std::clamp<std::size_t>(kBandPixels / std::max<std::uint32_t>(width, 1), 1, height));
+  const std::size_t band = std::size_t(s.band_rows) * width * std::size_t(s.channels);
+  if (s.fmt == ImageFormat::png)
+    s.band_u.resize(band);
+  else
+    s.band_f.resize(band);
+
+  // The format comes from the target's extension; the bytes go to our exclusively created
+  // temporary through an IOProxy, so OpenImageIO never opens a path (and follows no link).
+  s.out = OIIO::ImageOutput::create(s.where);
+  if (!s.out) throw Error(s.where, "OpenImageIO cannot write this format: " + OIIO::geterror());
+  s.temp = std::make_unique<TempFile>(path, "tmp");
+  if (s.out->supports("ioproxy")) {
+    s.file = ::fdopen(s.temp->fd(), "wb");
+    if (!s.file) throw Error(s.where, "cannot write the temporary image");
+    s.temp->release_fd();  // fclose() closes it now
+    s.proxy = std::make_unique<OIIO::Filesystem::IOFile>(s.file, OIIO::Filesystem::IOProxy::Write);
+    if (!s.out->set_ioproxy(s.proxy.get())) s.fail_oiio("cannot write through an IOProxy");
+  } else {
+    // A writer without IOProxy support opens the temporary itself; it is ours already.
+    ::close(s.temp->release_fd());
+  }
+  if (!s.out->open(s.temp->path().string(), spec)) s.fail_oiio("cannot open the image for writing");
+}
+
+ImageWriter::~ImageWriter() = default;
+
+std::uint32_t ImageWriter::band_rows() const { return s_->band_rows; }
+
+void ImageWriter::write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+  State& s = *s_;
+  if (s.aov && aov.size() != radiance.size()) throw Error(s.where, "AOVs requested but the render kept none");
+  const std::uint64_t total = std::uint64_t(s.width) * s.height;
+  if (s.next + radiance.size() > total) throw Error(s.where, "more pixels than the image holds");
+  const std::size_t band_pixels = std::size_t(s.band_rows) * s.width;
+  for (std::size_t i = 0; i < radiance.size(); ++i) {
+    const std::size_t at = std::size_t(s.next - std::uint64_t(s.band_y) * s.width);
+    s.put(at, radiance[i], s.aov ? &aov[i] : nullptr);
+    ++s.next;
+    if (at + 1 == band_pixels || s.next == total) {
+      const std::uint32_t rows = std::uint32_t((at + 1 + s.width - 1) / s.width);
+      s.flush_rows(rows);
+    }
+  }
+}
+
+void ImageWriter::finish() {
+  State& s = *s_;
+  if (s.next != std::uint64_t(s.width) * s.height)
+    throw Error(s.where, "the image is incomplete (" + std::to_string(s.next) + " of " +
+                             std::to_string(std::uint64_t(s.width) * s.height) + " pixels)");
+  const bool ok = s.out->close();
+  const std::string err = ok ? std::string() : s.out->geterror();
+  s.out.reset();
+  s.proxy.reset();
+  const bool closed = !s.file || std::fclose(s.file) == 0;
+  s.file = nullptr;
+  if (!ok || !closed) {
+    s.temp->discard();
+    std::string msg = err.empty() ? "write failed" : err;
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    throw Error(s.where, msg);
+  }
+  s.temp->commit();
+  s.finished = true;
+}
+
+void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs) {
+  ImageWriter w(path, r.width, r.height, aovs);
+  w.write(r.image, aovs.empty() ? std::span<const gpu::AovItem>() : std::span<const gpu::AovItem>(r.aov));
+  w.finish();
 }
 
 std::vector<float> read_image_rgb(const fs::path& path, int& width, int& height) {

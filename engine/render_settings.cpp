@@ -13,12 +13,19 @@ void validate(const RenderSettings& s) {
   };
   side("--width", s.width);
   side("--height", s.height);
-  if (std::uint64_t(s.width) * s.height > (1ull << 28))
-    throw Error("--width x --height", "more than 2^28 pixels");
+  if (std::uint64_t(s.width) * s.height > kMaxImagePixels)
+    throw Error("--width x --height", std::to_string(std::uint64_t(s.width) * s.height) +
+                                          " pixels: more than the limit of 2^28 (268435456)");
   if (s.spp == 0 || s.spp > kMaxSpp)
     throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
   if (s.depth > kMaxDepth)
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
+}
+
+void validate_threads(long threads, const char* flag, long min_threads) {
+  if (threads < min_threads || threads > kMaxThreads)
+    throw Error(flag, std::to_string(threads) + " is out of range (" + std::to_string(min_threads) + ".." +
+                          std::to_string(kMaxThreads) + (min_threads == 0 ? "; 0: all hardware threads)" : ")"));
 }
 
 }  // namespace raio

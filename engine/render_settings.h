@@ -27,7 +27,15 @@ struct RenderSettings {
 // Throws raio::Error naming the offending setting (where = "--width" etc).
 void validate(const RenderSettings& s);
 
+// CPU threads asked for on a command line (--threads); 0 means all hardware threads.
+// Throws raio::Error(flag, ...) outside 0..kMaxThreads (min_threads..kMaxThreads).
+void validate_threads(long threads, const char* flag = "--threads", long min_threads = 0);
+
 inline constexpr std::uint32_t kMaxImageSide = 32768;
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 28;
+// oneTBB (and the OS) fail in odd ways far above any machine's core count (70000 threads
+// rendered, then crashed at exit).
+inline constexpr long kMaxThreads = 4096;
 inline constexpr std::uint32_t kMaxSpp = 1u << 20;
 inline constexpr std::uint32_t kMaxDepth = 64;
 

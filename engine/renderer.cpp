@@ -88,7 +88,8 @@ std::uint32_t bounce_of(const std::string& pass) {
 }
 }  // namespace
 
-RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress) {
+RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
+                          const TileSink& sink) {
   const RenderSettings& s = job.settings;
   const std::size_t pixels = std::size_t(s.width) * s.height;
   std::size_t tile = backend.max_tile_pixels(std::uint32_t(job.prepared.lights.size()));
@@ -100,8 +101,9 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   RenderResult out;
   out.width = s.width;
   out.height = s.height;
-  out.image.assign(pixels, glm::vec3(0.0f));
-  if (s.aov) out.aov.assign(pixels, {});
+  if (!sink) out.image.assign(pixels, glm::vec3(0.0f));
+  if (s.aov && !sink) out.aov.assign(pixels, {});
+  std::vector<glm::vec3> mean(sink ? tile : 0);
   std::vector<glm::vec4> film(tile);
   std::vector<gpu::AovItem> aov(s.aov ? tile : 0);
 
@@ -138,6 +140,11 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
       if (progress) progress(double(done) / double(total));
     }
     const float inv = 1.0f / float(s.spp);
+    if (sink) {
+      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(film[i]) * inv;
+      sink(offset, {mean.data(), count}, {aov.data(), s.aov ? count : 0});
+      continue;
+    }
     for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(film[i]) * inv;
     if (s.aov) std::copy(aov.begin(), aov.begin() + std::ptrdiff_t(count), out.aov.begin() + std::ptrdiff_t(offset));
   }

@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,10 +59,16 @@ struct RenderResult {
 // light when the scene has none, builds the acceleration structure.
 RenderJob make_render_job(const Scene& scene, const RenderSettings& settings);
 
+// Receives each finished tile in order: its mean radiance and (with settings.aov) AOVs, for
+// pixels first_pixel, first_pixel + 1, ... (row-major from the top; a tile need not end on a
+// row). With a sink, RenderResult holds no image: memory grows with the tile, not the frame.
+using TileSink = std::function<void(std::size_t first_pixel, std::span<const glm::vec3> radiance,
+                                    std::span<const gpu::AovItem> aov)>;
+
 // progress(fraction done) is called after each tile and sample chunk; may be empty.
 // The backend must already hold job.prepared (Backend::load_scene).
 RenderResult render_frame(const RenderJob& job, Backend& backend,
-                          const std::function<void(double)>& progress = {});
+                          const std::function<void(double)>& progress = {}, const TileSink& sink = {});
 
 // The same graph the renderer runs, for --print-graph and the profiler.
 RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels);

@@ -69,6 +69,7 @@ int run(int argc, char** argv) {
   o.settings.spp = spp ? spp : (o.frames ? o.frames : config.spp);
   o.settings.depth = depth;
   raio::validate(o.settings);
+  raio::validate_threads(o.backend.threads);
   if (!o.screenshot.empty()) raio::check_output_path(o.screenshot, {});
   if (!raio::view::display_available())
     throw raio::Error("", "no display (neither DISPLAY nor WAYLAND_DISPLAY is set); run it on a desktop, "

@@ -7,6 +7,7 @@
 #include "backend_choice.h"
 #include "engine/error.h"
 #include "engine/profile_stats.h"
+#include "engine/render_settings.h"
 
 namespace raio::app {
 
@@ -19,7 +20,7 @@ std::vector<ConfigSpec> expand_configs(const std::vector<std::string>& backends,
   if (backends.empty()) throw Error("--backend", "no backend given (cpu, vulkan)");
   std::set<int> seen_threads;
   for (int t : threads) {
-    if (t < 1) throw Error("--threads", std::to_string(t) + " is not a thread count (at least 1)");
+    validate_threads(t, "--threads", 1);
     if (!seen_threads.insert(t).second) throw Error("--threads", std::to_string(t) + " is given twice");
   }
   std::vector<ConfigSpec> out;

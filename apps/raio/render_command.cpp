@@ -2,15 +2,16 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <span>
 
 #include "backend_choice.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "engine/stats_json.h"
+#include "engine/temp_file.h"
 #include "progress.h"
 #include "scene_source.h"
 
@@ -59,6 +60,7 @@ void run(const RenderOptions& o) {
     throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
   s.aov = !o.aov.empty();
   validate(s);
+  validate_threads(o.backend.threads);
   // Everything that can fail cheaply fails before the render starts.
   check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
@@ -82,23 +84,25 @@ void run(const RenderOptions& o) {
   if (!o.quiet && !choice.reason.empty())
     std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
   choice.backend->load_scene(job.prepared);
+  // The image is written band by band as tiles finish (memory grows with the tile, not the
+  // frame) into a temporary that only becomes o.output once everything below has worked.
+  ImageWriter image(o.output, s.width, s.height, o.aov);
   Progress progress("rendering", !o.quiet);
-  RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); });
+  RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); },
+                                     [&](std::size_t, std::span<const glm::vec3> radiance,
+                                         std::span<const gpu::AovItem> aov) { image.write(radiance, aov); });
   progress.finish();
   if (o.backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
-  write_image(o.output, result, o.aov);
+  std::unique_ptr<TempFile> stats;
   if (!o.stats.empty()) {
-    const nlohmann::json j = stats_json(job, result);
-    const std::string tmp = o.stats + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << j.dump(2) << "\n";
-      if (!f) throw Error(o.stats, "cannot write the stats file");
-    }
-    std::rename(tmp.c_str(), o.stats.c_str());
+    stats = std::make_unique<TempFile>(o.stats, "tmp");
+    const std::string text = stats_json(job, result).dump(2) + "\n";
+    stats->write_all(text.data(), text.size());
   }
+  image.finish();
+  if (stats) stats->commit();
   const FrameStats& st = result.stats;
   if (!o.quiet)
     std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
@@ -119,7 +123,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all)")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all; at most 4096)")->capture_default_str();
   cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
