@@ -9,6 +9,9 @@ option(RAIO_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(RAIO_BUILD_TESTS "Build the test suite" ON)
 option(RAIO_BUILD_VIEWER "Build raio-view (needs GLFW)" ON)
 option(RAIO_BUILD_BENCH "Build the Embree comparison benchmark" ON)
+set(RAIO_SANITIZE "" CACHE STRING
+    "Build with sanitizers: address, undefined, leak, thread, comma-separated (empty: none)")
+option(RAIO_FUZZ "Build the libFuzzer target tests/fuzz/fuzz_gltf (clang only)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +27,34 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(RAIO_WERROR)
   add_compile_options(-Werror)
+endif()
+
+# -DRAIO_SANITIZE=address,undefined (or thread) instruments everything built here; the
+# dependencies from Debian stay uninstrumented (see tools/dev.sh sanitize and tools/tsan.sh).
+if(RAIO_SANITIZE)
+  string(REPLACE "," ";" raio_sanitizers "${RAIO_SANITIZE}")
+  foreach(san IN LISTS raio_sanitizers)
+    if(NOT san MATCHES "^(address|undefined|leak|thread)$")
+      message(FATAL_ERROR "RAIO_SANITIZE: unknown sanitizer '${san}' (address, undefined, leak, thread)")
+    endif()
+  endforeach()
+  if("thread" IN_LIST raio_sanitizers AND ("address" IN_LIST raio_sanitizers OR "leak" IN_LIST raio_sanitizers))
+    message(FATAL_ERROR "RAIO_SANITIZE: thread cannot be combined with address or leak")
+  endif()
+  # Line tables are enough for symbolized reports and keep the build fast.
+  add_compile_options(-fsanitize=${RAIO_SANITIZE} -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${RAIO_SANITIZE})
+  if("undefined" IN_LIST raio_sanitizers)
+    # Undefined behaviour must fail the test that meets it, not scroll past in its log.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+if(RAIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RAIO_FUZZ needs clang (libFuzzer): CXX=clang++-14")
+  endif()
+  # Coverage feedback from every library the fuzz target reaches; only it links the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
@@ -46,6 +77,13 @@ endforeach()
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(cpu)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # cpu_accel_avx2.cpp selects AVX2 with GCC's target pragma, which clang ignores (and then
+  # refuses the AVX2 intrinsics). Clang builds here are the sanitizer and fuzzing builds of
+  # tools/dev.sh, run on CI machines with AVX2; the file is still only called when the CPU
+  # reports AVX2.
+  set_source_files_properties(cpu/cpu_accel_avx2.cpp DIRECTORY cpu PROPERTIES COMPILE_OPTIONS -mavx2)
+endif()
 add_subdirectory(scenes)
 add_subdirectory(apps)
 if(RAIO_BUILD_BENCH)

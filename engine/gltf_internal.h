@@ -79,6 +79,7 @@ CameraDesc map_camera(const tinygltf::Camera& camera, int index, const glm::dmat
 gpu::Light map_light(const tinygltf::Light& light, int index, const glm::dmat4& world);
 
 // The node walk: fills triangles, normals, materials, cameras and lights of a parsed model.
-void build_scene(const tinygltf::Model& model, Scene& scene);
+// At most max_triangles triangles (checked before each primitive's are added).
+void build_scene(const tinygltf::Model& model, Scene& scene, std::size_t max_triangles);
 
 }  // namespace raio::gltf

@@ -126,13 +126,13 @@ void check_extensions(const tinygltf::Model& model) {
 }
 
 Scene finish(bool ok, const std::string& err, const std::string& warn,
-             const tinygltf::Model& model, const std::string& where) {
+             const tinygltf::Model& model, const std::string& where, const GltfOptions& options) {
   if (!ok) fail("invalid glTF: " + (err.empty() ? std::string("tinygltf failed") : one_line(err)));
   check_extensions(model);
   Scene scene;
   scene.source = where;
   add_warnings(warn, scene.warnings);
-  gltf::build_scene(model, scene);
+  gltf::build_scene(model, scene, std::min(options.max_triangles, kMaxTriangles));
   return scene;
 }
 
@@ -155,7 +155,7 @@ Scene parse_text(std::string_view text, const std::string& where,
   std::string err, warn;
   const bool ok = loader.LoadASCIIFromString(&model, &err, &warn, text.data(),
                                              static_cast<unsigned int>(text.size()), base);
-  return finish(ok, err, warn, model, where);
+  return finish(ok, err, warn, model, where, options);
 }
 
 Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
@@ -172,7 +172,7 @@ Scene parse_glb(std::span<const unsigned char> bytes, const std::string& where,
   std::string err, warn;
   const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                               static_cast<unsigned int>(bytes.size()), base);
-  return finish(ok, err, warn, model, where);
+  return finish(ok, err, warn, model, where, options);
 }
 
 Scene parse_bytes(std::span<const unsigned char> bytes, const std::string& where, const std::string& ext,

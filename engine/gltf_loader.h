@@ -39,6 +39,8 @@ inline constexpr std::size_t kMaxTriangles = std::size_t{1} << 26;
 struct GltfOptions {
   // Lets buffer URIs leave the asset's folder: `..` above it, absolute paths, file: URIs.
   bool allow_external_uris = false;
+  // Lower than kMaxTriangles for callers with less memory to spend (the fuzz target).
+  std::size_t max_triangles = kMaxTriangles;
 };
 
 // .gltf or .glb, told apart by the GLB magic bytes rather than the file name.

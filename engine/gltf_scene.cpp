@@ -125,7 +125,8 @@ std::vector<int> check_hierarchy(const tinygltf::Model& model) {
 
 class Walker {
  public:
-  Walker(const tinygltf::Model& model, Scene& scene) : model_(model), scene_(scene) {}
+  Walker(const tinygltf::Model& model, Scene& scene, std::size_t max_triangles)
+      : model_(model), scene_(scene), max_triangles_(max_triangles) {}
 
   void run() {
     std::vector<int> roots = root_nodes();
@@ -298,9 +299,9 @@ class Walker {
     for (std::size_t i = 0; i < nrm.size(); ++i) wnrm[i] = normal_matrix * glm::dvec3(nrm[i]);
 
     const std::vector<std::array<std::uint32_t, 3>> tris = triangles_of(prim.mode, idx);
-    if (scene_.triangles.size() + tris.size() > kMaxTriangles)
+    if (scene_.triangles.size() + tris.size() > max_triangles_)
       fail(label + " brings the scene to " + std::to_string(scene_.triangles.size() + tris.size()) +
-           " triangles, more than the limit of " + std::to_string(kMaxTriangles) + " (see README \"Limits\")");
+           " triangles, more than the limit of " + std::to_string(max_triangles_) + " (see README \"Limits\")");
     for (auto t : tris) {
       if (flip) std::swap(t[1], t[2]);
       const glm::vec3 &a = wpos[t[0]], &b = wpos[t[1]], &c = wpos[t[2]];
@@ -348,6 +349,7 @@ class Walker {
 
   const tinygltf::Model& model_;
   Scene& scene_;
+  std::size_t max_triangles_;
   bool with_normals_ = false;
   int default_material_ = -1;
   std::array<std::size_t, 4> skipped_modes_{};
@@ -357,6 +359,8 @@ class Walker {
 
 }  // namespace
 
-void build_scene(const tinygltf::Model& model, Scene& scene) { Walker(model, scene).run(); }
+void build_scene(const tinygltf::Model& model, Scene& scene, std::size_t max_triangles) {
+  Walker(model, scene, max_triangles).run();
+}
 
 }  // namespace raio::gltf

@@ -27,5 +27,22 @@ foreach(src ${RAIO_TEST_SOURCES})
     # at once under ctest -j: run them one at a time.
     list(APPEND props RESOURCE_LOCK xvfb)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  if(RAIO_SANITIZE)
+    # One process per test program: a sanitized process needs ~0.5 s to start (the dynamic
+    # linker resolves every Debian library's symbols against the sanitizer's interceptors),
+    # which, paid per test case, was a third of the sanitizer job.
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES ${props})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  endif()
 endforeach()
+
+add_subdirectory(fuzz)
+
+if(RAIO_SANITIZE MATCHES "address|leak")
+  # Built without sanitizers: it is preloaded into uninstrumented processes too (xvfb-run, python).
+  add_library(raio_keep_loaded SHARED sanitizer/keep_loaded.cpp)
+  target_compile_options(raio_keep_loaded PRIVATE -fno-sanitize=all)
+  target_link_options(raio_keep_loaded PRIVATE -fno-sanitize=all)
+endif()

@@ -96,7 +96,7 @@ nlohmann::json GltfWriter::with_buffer(const std::string& uri) const {
   nlohmann::json d = doc_;
   nlohmann::json b = {{"byteLength", bin_.size()}};
   if (!uri.empty()) b["uri"] = uri;
-  d["buffers"] = {b};
+  d["buffers"] = nlohmann::json::array({b});  // not {b}: clang reads that as a copy of b
   return d;
 }
 
