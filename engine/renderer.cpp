@@ -113,6 +113,7 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   std::map<std::string, PassTime> per_pass;
   std::vector<std::string> pass_order;
   const auto t0 = std::chrono::steady_clock::now();
+  double sink_ms = 0.0;
   std::size_t done = 0;
   const std::size_t total = tiles * s.spp;
   for (std::size_t t = 0; t < tiles; ++t) {
@@ -142,7 +143,10 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
     const float inv = 1.0f / float(s.spp);
     if (sink) {
       for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(film[i]) * inv;
+      const auto w0 = std::chrono::steady_clock::now();
       sink(offset, {mean.data(), count}, {aov.data(), s.aov ? count : 0});
+      // The frame time is the render's: what the sink spends (writing the image) is not in it.
+      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
       continue;
     }
     for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(film[i]) * inv;
@@ -153,7 +157,7 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   FrameStats& st = out.stats;
   st.backend = backend.name();
   st.device = backend.device();
-  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() - sink_ms;
   st.tiles = tiles;
   static const char* kStages[] = {"fill", "raygen", "intersect", "shade", "occlude"};
   for (const char* name : kStages) {

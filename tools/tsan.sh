@@ -33,6 +33,7 @@ fi
 
 if [ ! -f "$TBB_PREFIX/.built-$TBB_VERSION" ]; then
   work=$(mktemp -d)
+  chmod 755 "$work"  # apt downloads as its own user
   trap 'rm -rf "$work"' EXIT
   echo "tsan.sh: building oneTBB $TBB_VERSION with TBB_SANITIZE=thread into $TBB_PREFIX (once)" >&2
   mkdir -p "$work/lists/partial"
@@ -47,7 +48,7 @@ EOF
   (cd "$work" && apt-get "${apt_src[@]}" source -q --download-only "onetbb=$TBB_VERSION" &&
      dpkg-source -x --no-check ./*.dsc src >/dev/null)
   cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DTBB_SANITIZE=thread \
+    -DCMAKE_CXX_COMPILER=clang++-14 -DTBB_SANITIZE=thread \
     -DTBB_TEST=OFF -DTBB_EXAMPLES=OFF -DTBB_STRICT=OFF -DTBBMALLOC_BUILD=OFF \
     -DCMAKE_INSTALL_PREFIX="$TBB_PREFIX" -DCMAKE_INSTALL_LIBDIR=lib >/dev/null
   cmake --build "$work/build" -j "$JOBS"
