@@ -65,10 +65,11 @@ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRAIO_SANITIZE=t
   -DRAIO_BUILD_BENCH=OFF -DRAIO_BUILD_VIEWER=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
 
-# Every test but those that drive a Vulkan device (lavapipe's threads are not instrumented
-# either) or a window. Sanitized builds run one process per test program (tests/CMakeLists.txt),
-# so single cases are left out through gtest's filter.
+# Every test but those that drive a Vulkan device through lavapipe (its threads are not
+# instrumented either; TSan reports on mutexes inside libvulkan_lvp.so) or a window. OpenEXR's
+# thread pool (Debian's, uninstrumented) hands work over in ways TSan cannot see, and its
+# reports are about OpenEXR's workers: its pool is turned off, OIIO then runs it inline.
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4${TSAN_OPTIONS:+:$TSAN_OPTIONS}"
-export GTEST_FILTER="-Cli.NoVulkanDriver:Cli.BadInputFailsCleanly:CliHostile.AllDegenerateSceneRendersTheBackground:Profile.*"
+export OPENIMAGEIO_OPTIONS="exr_threads=-1${OPENIMAGEIO_OPTIONS:+,$OPENIMAGEIO_OPTIONS}"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" \
   -LE '^(test_vulkan_cross_backend|test_vulkan_executor|test_scenes_cross_backend|test_view|test_profile)$' "$@"
