@@ -85,6 +85,20 @@ TEST(CliHostile, PlantedLinkAtTheOldStatsTempIsNotFollowed) {
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"p.png", "s.json", "s.json.tmp", "victim"}));
 }
 
+// The same defect as item 5 in `raio profile --json/--csv/--trace` ("<file>.tmp").
+TEST(CliHostile, ProfileOutputsDoNotFollowPlantedLinks) {
+  const auto dir = raio::test::temp_dir("cli-profile-link");
+  std::ofstream(dir / "victim") << "precious";
+  fs::create_symlink(dir / "victim", dir / "p.json.tmp");
+  auto r = run_raio("profile paper:f8 --backend cpu --threads 1 --runs 1 --warmup 0 --width 8 --height 8 --json " +
+                    (dir / "p.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(read_text(dir / "victim"), "precious");
+  EXPECT_FALSE(fs::is_symlink(dir / "p.json"));
+  EXPECT_NO_THROW(json::parse(read_text(dir / "p.json")));
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"p.json", "p.json.tmp", "victim"}));
+}
+
 // Item 6: SIGINT during the write left an 88 MB temporary behind. The image is now written
 // while it renders, so the temporary exists from the first tile on.
 TEST(CliHostile, SignalsDuringTheWriteRemoveTheTemporary) {

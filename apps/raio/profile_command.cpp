@@ -14,6 +14,7 @@
 #include "backend_choice.h"
 #include "cpu/cpu_backend.h"
 #include "engine/error.h"
+#include "engine/temp_file.h"
 #include "profile_modes.h"
 #include "scene_source.h"
 #ifdef RAIO_HAS_VULKAN
@@ -92,26 +93,19 @@ namespace {
 
 void check_writable(const std::string& flag, const std::string& path) {
   if (path.empty()) return;
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  if (!std::filesystem::is_directory(dir)) throw Error(flag, path + ": folder '" + dir.string() + "' does not exist");
-  const bool existed = std::filesystem::exists(path);
-  {
-    std::ofstream probe(path, std::ios::app);
-    if (!probe) throw Error(flag, path + ": cannot be written");
+  try {
+    probe_folder(path);
+  } catch (const Error& e) {
+    throw Error(flag, e.what());
   }
-  if (!existed) std::filesystem::remove(path);
 }
 
-// Through a temporary and a rename, so a failed write never leaves half a file.
+// Through an exclusive temporary and a rename (engine/temp_file.h): a failed write never leaves
+// half a file, and a link planted beside the target is never followed.
 void write_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw Error(path, "cannot write");
-  }
-  std::filesystem::rename(tmp, path);
+  TempFile f(path, "tmp");
+  f.write_all(text.data(), text.size());
+  f.commit();
 }
 
 // tools/charts.py beside this source tree; __FILE__ is absolute in this project's builds.
