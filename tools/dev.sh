@@ -106,8 +106,8 @@ case "$cmd" in
     mkdir -p "$work" "$findings"
     "$BUILD_DIR/tests/fuzz/fuzz_gltf" -fork="$JOBS" -ignore_crashes=0 -ignore_timeouts=0 -ignore_ooms=0 \
       -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 \
-      -malloc_limit_mb=2048 -max_len=65536 -dict=tests/fuzz/gltf.dict -print_final_stats=1 -print_funcs=0 \
-      -artifact_prefix="$findings/" "$work" tests/fuzz/corpus
+      -malloc_limit_mb=2048 -max_len=65536 -dict=tests/fuzz/gltf.dict -print_final_stats=1 \
+      -artifact_prefix="$findings/" "$work" tests/fuzz/corpus 2>&1 | grep -v '^  NEW_FUNC'
     ;;
   *)
     echo "usage: tools/dev.sh render [raio render options] | test [ctest options] | sanitize [ctest options] | fuzz [seconds]" >&2
