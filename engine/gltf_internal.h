@@ -14,6 +14,7 @@
 #include <glm/glm.hpp>
 #include <tiny_gltf.h>
 
+#include "gltf_loader.h"
 #include "scene.h"
 #include "texture_pool.h"
 
@@ -153,6 +154,8 @@ struct BuildOptions {
   bool quantized = false;  // the file uses KHR_mesh_quantization: integer attribute types allowed
   std::map<int, std::string> refused_images;  // FileGrant::refused_images
   bool textures = true;                       // GltfOptions::textures
+  // At most max_triangles triangles (checked before each primitive's are added).
+  std::size_t max_triangles = kMaxTriangles;
 };
 void build_scene(const tinygltf::Model& model, Scene& scene, const BuildOptions& options);
 

@@ -139,6 +139,7 @@ Scene finish(bool ok, const std::string& err, const std::string& warn, const tin
   bo.textures = options.textures;
   for (const std::string& e : facts.extensions_used) bo.quantized |= e == "KHR_mesh_quantization";
   for (const std::string& e : facts.extensions_required) bo.quantized |= e == "KHR_mesh_quantization";
+  bo.max_triangles = std::min(options.max_triangles, kMaxTriangles);
   gltf::build_scene(model, scene, bo);
   return scene;
 }

@@ -45,6 +45,8 @@ struct GltfOptions {
   int scene = -1;
   // Decode and bind textures; false: every material keeps its factors (--no-textures).
   bool textures = true;
+  // Lower than kMaxTriangles for callers with less memory to spend (the fuzz target).
+  std::size_t max_triangles = kMaxTriangles;
 };
 
 // .gltf or .glb, told apart by the GLB magic bytes rather than the file name.

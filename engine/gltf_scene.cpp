@@ -490,9 +490,9 @@ class Walker {
       for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = std::uint32_t(i);
     }
     const std::vector<std::array<std::uint32_t, 3>> tris = triangles_of(prim.mode, idx);
-    if (scene_.triangles.size() + tris.size() * worlds.size() > kMaxTriangles)
+    if (scene_.triangles.size() + tris.size() * worlds.size() > options_.max_triangles)
       fail(label + " brings the scene to " + std::to_string(scene_.triangles.size() + tris.size() * worlds.size()) +
-           " triangles, more than the limit of " + std::to_string(kMaxTriangles) + " (see README \"Limits\")");
+           " triangles, more than the limit of " + std::to_string(options_.max_triangles) + " (see README \"Limits\")");
 
     // What varies over this primitive's triangles, and how rays treat them.
     const bool colored = !d.col.empty();

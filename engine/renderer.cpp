@@ -102,7 +102,8 @@ std::uint32_t bounce_of(const std::string& pass) {
 }
 }  // namespace
 
-RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress) {
+RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
+                          const TileSink& sink) {
   const RenderSettings& s = job.settings;
   const std::size_t pixels = std::size_t(s.width) * s.height;
   std::size_t tile = backend.max_tile_pixels(std::uint32_t(job.prepared.lights.size()));
@@ -114,8 +115,9 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   RenderResult out;
   out.width = s.width;
   out.height = s.height;
-  out.image.assign(pixels, glm::vec3(0.0f));
-  if (s.aov) out.aov.assign(pixels, {});
+  if (!sink) out.image.assign(pixels, glm::vec3(0.0f));
+  if (s.aov && !sink) out.aov.assign(pixels, {});
+  std::vector<glm::vec3> mean(sink ? tile : 0);
   std::vector<glm::vec4> film(tile);
   std::vector<gpu::AovItem> aov(s.aov ? tile : 0);
 
@@ -125,6 +127,7 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   std::map<std::string, PassTime> per_pass;
   std::vector<std::string> pass_order;
   const auto t0 = std::chrono::steady_clock::now();
+  double sink_ms = 0.0;
   std::size_t done = 0;
   const std::size_t total = tiles * s.spp;
   for (std::size_t t = 0; t < tiles; ++t) {
@@ -152,6 +155,14 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
       if (progress) progress(double(done) / double(total));
     }
     const float inv = 1.0f / float(s.spp);
+    if (sink) {
+      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(film[i]) * inv;
+      const auto w0 = std::chrono::steady_clock::now();
+      sink(offset, {mean.data(), count}, {aov.data(), s.aov ? count : 0});
+      // The frame time is the render's: what the sink spends (writing the image) is not in it.
+      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+      continue;
+    }
     for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(film[i]) * inv;
     if (s.aov) std::copy(aov.begin(), aov.begin() + std::ptrdiff_t(count), out.aov.begin() + std::ptrdiff_t(offset));
   }
@@ -160,7 +171,7 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   FrameStats& st = out.stats;
   st.backend = backend.name();
   st.device = backend.device();
-  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() - sink_ms;
   st.tiles = tiles;
   static const char* kStages[] = {"fill", "raygen", "intersect", "shade", "occlude"};
   for (const char* name : kStages) {
