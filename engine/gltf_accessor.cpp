@@ -23,6 +23,13 @@ float to_float(double v, const std::string& label) {
   return static_cast<float>(v);
 }
 
+int to_index(const tinygltf::Value& v, const std::string& label) {
+  if (!v.IsNumber()) fail(label + " must be a number");
+  const double d = v.GetNumberAsDouble();
+  if (!(d >= -1.0 && d < 2147483648.0) || d != std::floor(d)) fail(label + " must be an integer index");
+  return static_cast<int>(d);
+}
+
 namespace {
 
 // Without backing data an accessor is all zeros; a huge count would only allocate memory.

@@ -30,6 +30,9 @@ class Problem : public std::runtime_error {
 
 // A double that must fit a float (camera, light and colour values): fails naming `label`.
 float to_float(double v, const std::string& label);
+// A JSON number used as an index or count: an integer in [-1, 2^31), else fails naming `label`
+// (tinygltf's GetNumberAsInt casts any double, which is undefined beyond int's range).
+int to_index(const tinygltf::Value& v, const std::string& label);
 
 // What the loader must know about the JSON before tinygltf parses it, gathered in one
 // streaming (non-recursive) pass that also refuses nesting deeper than kMaxJsonDepth, syntax

@@ -326,7 +326,8 @@ class Walker {
       if (!attrs.Has(key)) return;
       const tinygltf::Value& v = attrs.Get(key);
       if (!v.IsNumber()) fail(label + " EXT_mesh_gpu_instancing " + key + " must be an accessor index");
-      out = read_attribute(model_, v.GetNumberAsInt(), label + " instance " + key, comps, false, true);
+      out = read_attribute(model_, to_index(v, label + " EXT_mesh_gpu_instancing " + key), label + " instance " + key,
+                           comps, false, true);
     };
     get("TRANSLATION", 3, t);
     get("ROTATION", 4, r);
@@ -422,12 +423,12 @@ class Walker {
       for (const std::string& k : attrs.Keys())
         if (k == "POSITION" || k == "NORMAL" || k == "TEXCOORD_0" || k == "TEXCOORD_1" || k == "COLOR_0" || k == "TANGENT") {
           if (!attrs.Get(k).IsNumber()) fail(label + " KHR_draco_mesh_compression attribute " + k + " must be a number");
-          ids[k] = attrs.Get(k).GetNumberAsInt();
+          ids[k] = to_index(attrs.Get(k), label + " KHR_draco_mesh_compression attribute " + k);
         }
       if (!ids.count("POSITION")) fail(label + " KHR_draco_mesh_compression has no POSITION");
       DracoMesh m;
       try {
-        m = decode_draco(view_bytes(e.Get("bufferView").GetNumberAsInt(), label + " Draco"), ids);
+        m = decode_draco(view_bytes(to_index(e.Get("bufferView"), label + " Draco bufferView"), label + " Draco"), ids);
       } catch (const std::runtime_error& err) {
         fail(label + ": " + err.what());
       }

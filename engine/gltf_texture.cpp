@@ -163,7 +163,7 @@ std::uint32_t TextureBinder::bind(const TextureSlot& slot, bool srgb, const std:
     const auto off = pair("offset", 0.0, 0.0);
     const auto sc = pair("scale", 1.0, 1.0);
     const double rot = t.Has("rotation") ? num(t.Get("rotation"), "rotation") : 0.0;
-    if (t.Has("texCoord")) texcoord = int(num(t.Get("texCoord"), "texCoord"));
+    if (t.Has("texCoord")) texcoord = to_index(t.Get("texCoord"), label + " KHR_texture_transform texCoord");
     const double c = std::cos(rot), s = std::sin(rot);
     row0 = glm::vec3(float(c * sc[0]), float(s * sc[1]), float(off[0]));
     row1 = glm::vec3(float(-s * sc[0]), float(c * sc[1]), float(off[1]));

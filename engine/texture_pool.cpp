@@ -72,11 +72,11 @@ bool add_image(TexturePool& pool, const Rgba8Image& img, bool srgb, bool mips, P
   if (pool.words.size() + texels > kMaxPoolWords) return false;
   out = {std::uint32_t(pool.words.size()), levels, img.width, img.height, false};
   // Levels below 0 are averaged in linear light (sRGB channels decoded first), then re-encoded.
-  std::vector<float> lin(std::size_t(img.width) * img.height * 4);
-  for (std::size_t i = 0; i < lin.size(); ++i) {
-    const double v = img.rgba[i] / 255.0;
-    lin[i] = float((srgb && i % 4 != 3) ? srgb_to_linear(v) : v);
-  }
+  float decode[256];
+  for (int c = 0; c < 256; ++c) decode[c] = float(srgb_to_linear(c / 255.0));
+  std::vector<float> lin(mips ? std::size_t(img.width) * img.height * 4 : 0);
+  for (std::size_t i = 0; i < lin.size(); ++i)
+    lin[i] = (srgb && i % 4 != 3) ? decode[img.rgba[i]] : float(img.rgba[i]) / 255.0f;
   std::uint32_t w = img.width, h = img.height;
   pool.words.reserve(pool.words.size() + texels);
   for (std::uint32_t k = 0; k < levels; ++k) {
