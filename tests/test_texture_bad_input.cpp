@@ -59,10 +59,10 @@ GltfWriter textured(const json& image, const json& sampler = json()) {
   const std::vector<glm::vec2> uv = {{0, 0}, {1, 0}, {0, 1}};
   json prim = GltfWriter::primitive(pos);
   prim["attributes"]["TEXCOORD_0"] = w.add_accessor(w.add_view(uv.data(), 24), raio::test::kFloat, 3, "VEC2");
-  w.doc()["images"] = {image};
+  w.doc()["images"] = json::array({image});
   w.doc()["textures"] = {{{"source", 0}}};
   if (!sampler.is_null()) {
-    w.doc()["samplers"] = {sampler};
+    w.doc()["samplers"] = json::array({sampler});
     w.doc()["textures"][0]["sampler"] = 0;
   }
   prim["material"] = w.add_material({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}},
