@@ -91,7 +91,17 @@ class CpuBackend final : public Backend {
     view_.normals = scene_.normals.empty() ? nullptr : scene_.normals.data();
     view_.materials = scene_.materials.data();
     view_.lights = scene_.lights.empty() ? nullptr : scene_.lights.data();
-    accel_ = build_cpu_accel(scene_);
+    auto or_null = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+    view_.texel_pool = or_null(scene_.textures.words);
+    view_.texture_refs = or_null(scene_.textures.refs);
+    view_.shading_materials = or_null(scene_.shading_materials);
+    view_.uvs = or_null(scene_.uvs);
+    view_.colors = or_null(scene_.colors);
+    view_.tangents = or_null(scene_.tangents);
+    view_.sky = scene_.sky;
+    // The wide SIMD traversal (cpu_accel) has no alpha test or back-face filter: scenes with
+    // either run the shared traversal, exactly what the Vulkan kernels run.
+    accel_ = scene_.hit_filter ? CpuAccel{} : build_cpu_accel(scene_);
   }
 
   // The CPU's memory is the host's: its film is the host film, so resolve and upload copy nothing.
@@ -216,7 +226,10 @@ class CpuBackend final : public Backend {
         intersect_batch(accel_, scene, fp, rays, buf.at<gpu::HitItem>(at(g, pid, gpu::RAIO_BIND_HITS)), n);
         return n;
       }
-      case Kernel::shade: return shade(g, pid, fp, target, buf, rays, n, counters);
+      case Kernel::shade:
+        // The per-hit material evaluation is decided once per pass, not per item.
+        return (fp.flags & gpu::RAIO_FLAG_SHADING_INPUTS) ? shade<true>(g, pid, fp, cam, target, buf, rays, n, counters)
+                                                          : shade<false>(g, pid, fp, cam, target, buf, rays, n, counters);
       case Kernel::occlude: {
         const gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));
         const std::size_t slots = n * fp.light_count;
@@ -233,8 +246,9 @@ class CpuBackend final : public Backend {
     return 0;
   }
 
-  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& fp, Target target, BatchBuffers& buf,
-                      const gpu::RayItem* rays, std::size_t n, std::uint32_t* counters) const {
+  template <bool Inputs>
+  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& fp, const gpu::Camera& cam, Target target,
+                      BatchBuffers& buf, const gpu::RayItem* rays, std::size_t n, std::uint32_t* counters) const {
     const gpu::SceneView& scene = view_;
     const PassDecl& p = g.pass(pid);
     const gpu::HitItem* hits = buf.at<gpu::HitItem>(at(g, pid, gpu::RAIO_BIND_HITS));
@@ -250,7 +264,8 @@ class CpuBackend final : public Backend {
       const gpu::HitItem& hit = hits[i];
       const std::size_t px = ray.pixel;
       if (hit.prim == gpu::RAIO_NO_HIT) {
-        if (aov && ray.depth == 0) target.aov[px] = gpu::aov_miss();
+        if (aov && gpu::ray_bounce(ray) == 0) target.aov[px] = gpu::aov_miss();
+        if (fp.flags & gpu::RAIO_FLAG_SKY) target.film[px] += glm::vec4(gpu::shade_miss(scene, cam, ray), 0.0f);
         for (std::uint32_t l = 0; l < lights; ++l) {
           gpu::ShadowItem& sh = shadows[i * lights + l];
           sh.tmax = 0.0f;
@@ -259,10 +274,12 @@ class CpuBackend final : public Backend {
         }
         continue;
       }
-      const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+      gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+      if constexpr (Inputs)
+        gpu::apply_shading_inputs(scene, fp.flags, cam, ray, hit, scene.triangles[hit.prim], s);
       target.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
       for (std::uint32_t l = 0; l < lights; ++l) shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-      if (aov && ray.depth == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
+      if (aov && gpu::ray_bounce(ray) == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
       if (out) {
         gpu::RayItem r2;
         if (gpu::reflection_item(scene, fp, ray, s, r2)) out[next++] = r2;

@@ -66,6 +66,24 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
   std::vector<Use> geometry = {{triangles, Access::read, RAIO_BIND_TRIANGLES}};
   if (o.bvh) geometry.push_back({nodes, Access::read, RAIO_BIND_NODES});
 
+  // Textures and the per-triangle inputs of materials that vary: what shade reads besides the
+  // material table, and what an alpha test in intersect/occlude reads too. Each is read at its
+  // own texel binding (kernels/shared/bindings.h).
+  std::vector<Use> inputs;
+  auto scene_buffer = [&](const char* name, std::size_t bytes, std::size_t count, std::uint32_t binding) {
+    const BufferId id = g.add_buffer({name, bytes, count, Lifetime::persistent});
+    inputs.push_back({id, Access::read, binding});
+  };
+  if (o.texel_words > 0) scene_buffer("texel_pool", 4, o.texel_words, RAIO_BIND_TEXEL_POOL);
+  if (o.texture_refs > 0) scene_buffer("texture_refs", sizeof(TextureRef), o.texture_refs, RAIO_BIND_TEXTURE_REFS);
+  if (o.shading_materials > 0) {
+    scene_buffer("shading_materials", sizeof(ShadingMaterial), o.shading_materials, RAIO_BIND_SHADING_MATERIALS);
+    scene_buffer("uvs", sizeof(TriangleUVs), o.triangles, RAIO_BIND_UVS);
+    if (o.colors) scene_buffer("colors", sizeof(TriangleColors), o.triangles, RAIO_BIND_COLORS);
+    if (o.tangents) scene_buffer("tangents", sizeof(TriangleTangents), o.triangles, RAIO_BIND_TANGENTS);
+  }
+  if (o.hit_filter) geometry.insert(geometry.end(), inputs.begin(), inputs.end());
+
   g.add_pass({"raygen", "raygen", Kernel::raygen, {{rays_a, Access::write, RAIO_BIND_RAYS_IN}}});
   for (std::uint32_t b = 0; b <= o.bounces; ++b) {
     const std::string sfx = "." + std::to_string(b);
@@ -96,6 +114,7 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
     PassDecl shade{"shade" + sfx, "shade", Kernel::shade,
                    {{triangles, Access::read, RAIO_BIND_TRIANGLES}, {materials, Access::read, RAIO_BIND_MATERIALS}}};
     if (o.normals) shade.uses.push_back({normals, Access::read, RAIO_BIND_NORMALS});
+    shade.uses.insert(shade.uses.end(), inputs.begin(), inputs.end());
     if (o.light_count > 0) shade.uses.push_back({lights, Access::read, RAIO_BIND_LIGHTS});
     shade.uses.push_back({in, Access::read, RAIO_BIND_RAYS_IN});
     shade.uses.push_back({hits, Access::read, RAIO_BIND_HITS});

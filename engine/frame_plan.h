@@ -28,6 +28,12 @@ struct FramePlanOptions {
   std::size_t triangles = 0;
   std::size_t nodes = 0;
   std::size_t materials = 0;
+  // Shading inputs (textures, vertex colours, cut-outs): read by shade, and by intersect and
+  // occlude when hit_filter (alpha-tested triangles).
+  std::size_t texel_words = 0;        // texel pool, 32-bit words (0: none)
+  std::size_t texture_refs = 0;
+  std::size_t shading_materials = 0;  // 0: no per-triangle uvs/colours/tangents either
+  bool colors = false, tangents = false, hit_filter = false;
 };
 
 struct RenderGraph {

@@ -1,5 +1,6 @@
 #include "render_settings.h"
 
+#include <cmath>
 #include <string>
 
 #include "error.h"
@@ -13,13 +14,24 @@ void validate(const RenderSettings& s) {
   };
   side("--width", s.width);
   side("--height", s.height);
-  if (std::uint64_t(s.width) * s.height > (1ull << 28))
-    throw Error("--width x --height", "more than 2^28 pixels");
+  if (std::uint64_t(s.width) * s.height > kMaxImagePixels)
+    throw Error("--width x --height", std::to_string(std::uint64_t(s.width) * s.height) +
+                                          " pixels: more than the limit of 2^28 (268435456)");
   if (s.spp == 0 || s.spp > kMaxSpp)
     throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
   if (!s.region.empty() && (std::uint64_t(s.region.x) + s.region.w > s.width || std::uint64_t(s.region.y) + s.region.h > s.height))
     throw Error("region", s.region.text() + " lies outside the " + std::to_string(s.width) + "x" +
                               std::to_string(s.height) + " image");
+  auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  if (!finite3(s.background) || s.background.x < 0 || s.background.y < 0 || s.background.z < 0)
+    throw Error("--background", "must be three finite numbers >= 0");
+  if (!finite3(s.ambient) || s.ambient.x < 0 || s.ambient.y < 0 || s.ambient.z < 0)
+    throw Error("--ambient", "must be finite and >= 0 (or 'env')");
+  if (!std::isfinite(s.environment_rotation)) throw Error("--environment-rotation", "must be a finite number of degrees");
+  if (!std::isfinite(s.environment_scale) || s.environment_scale < 0)
+    throw Error("--environment-scale", "must be a finite number >= 0");
+  if (s.ambient_from_environment && s.environment.empty())
+    throw Error("--ambient", "'env' needs --environment FILE");
   if (s.depth > kMaxDepth)
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
 }
@@ -47,6 +59,12 @@ const char* accel_name(Accel a) {
     case Accel::bvh: return "bvh";
     default: return "auto";
   }
+}
+
+void validate_threads(long threads, const char* flag, long min_threads) {
+  if (threads < min_threads || threads > kMaxThreads)
+    throw Error(flag, std::to_string(threads) + " is out of range (" + std::to_string(min_threads) + ".." +
+                          std::to_string(kMaxThreads) + (min_threads == 0 ? "; 0: all hardware threads)" : ")"));
 }
 
 }  // namespace raio

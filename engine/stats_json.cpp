@@ -51,6 +51,17 @@ nlohmann::json stats_json(const RenderJob& job, const RenderResult& r) {
   j["warnings"] = s.warnings;
   j["triangles"] = job.triangles;
   j["accel"] = job.prepared.uses_bvh ? "bvh" : "list";
+  const PreparedScene& p = job.prepared;
+  std::uint64_t inputs = p.shading_materials.size() * sizeof(gpu::ShadingMaterial) +
+                         p.uvs.size() * sizeof(gpu::TriangleUVs) + p.colors.size() * sizeof(gpu::TriangleColors) +
+                         p.tangents.size() * sizeof(gpu::TriangleTangents) + p.textures.refs.size() * sizeof(gpu::TextureRef);
+  // Bytes of texels, mip levels included (the 1 KiB sRGB table is not counted).
+  j["textures"] = {{"count", p.textures.refs.size()}, {"texel_bytes", p.textures.texel_bytes()},
+                   {"pool_bytes", p.textures.words.size() * 4}, {"shading_input_bytes", inputs}};
+  // Which of the per-scene kernel features this scene switched on (each a specialization
+  // constant on Vulkan): a scene without them runs the kernels untextured scenes always ran.
+  j["features"] = {{"shading_inputs", p.varying}, {"hit_filter", p.hit_filter}, {"emissive", p.emissive},
+                   {"sky", p.has_sky}, {"vertex_colors", !p.colors.empty()}, {"tangents", !p.tangents.empty()}};
   if (job.prepared.uses_bvh)
     j["bvh"] = {{"build_ms", job.prepared.bvh.build_ms}, {"nodes", job.prepared.bvh.nodes},
                 {"leaves", job.prepared.bvh.leaves}, {"depth", job.prepared.bvh.depth},

@@ -146,6 +146,9 @@ class TileScheduler::Run {
     std::vector<std::size_t> live;
     for (std::size_t d = 0; d < s_.slots_.size(); ++d)
       if (!s_.slots_[d].failed) live.push_back(d);
+    if (s_.options_.wait_for_ready && live.size() > 1)
+      for (std::size_t d : live)  // every device in the deal from its first tile (faults land where asked)
+        while (!s_.slots_[d].backend->ready()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     if (s_.options_.random_deal) {
       random_deal(live);
     } else if (live.size() == 1) {

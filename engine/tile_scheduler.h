@@ -46,6 +46,10 @@ struct SchedulerOptions {
   // Tests: when nonzero, one thread deals tiles of random sizes to random devices from this
   // seed (the same seed, the same tiles and owners), instead of the devices pulling them.
   std::uint64_t random_deal = 0;
+  // Every device's kernels are ready before the first tile is dealt, instead of a compiling
+  // device sitting out what the others finish first (set with injected faults, so the device
+  // asked to fail is in the frame).
+  bool wait_for_ready = false;
 };
 
 // One render_tiles call, for traces.

@@ -109,9 +109,9 @@ TEST(CliDevices, HybridFrameIsTheSingleDeviceFrame) {
 }
 
 TEST(CliDevices, AFailingDeviceIsOneWarningAndTheSameImage) {
-  // Big enough that neither device can finish the frame before the other has taken a tile: the
-  // Vulkan device joins once its kernels are compiled (a Vulkan-only render first fills Mesa's
-  // shader cache, so that takes tens of ms against the CPU's ~100 ms for the frame).
+  // With RAIO_INJECT_FAULT the deal waits for every device's kernels (otherwise a Vulkan
+  // device still compiling sits out a frame the CPU finishes first), so the device asked to
+  // fail is in the frame; big enough that it takes tiles before the other has finished.
   const std::string kFrame = "render paper:f9 --width 768 --height 576 --spp 2 --threads 1 ";
   const fs::path dir = raio::test::temp_dir("cli-devices-fault");
   const fs::path one = dir / "cpu.png", out = dir / "fault.png";

@@ -101,7 +101,11 @@ struct Devices {
   std::unique_ptr<Backend> cpu = cpu::make_cpu_backend(1);
   std::unique_ptr<Backend> vk = vk::make_vulkan_backend(vk::vulkan_options("", true));  // no device: the test fails
   std::size_t validation_before = vk::validation_message_count();
-  ~Devices() { EXPECT_EQ(vk::validation_message_count(), validation_before) << "Vulkan validation messages"; }
+  ~Devices() {
+    const auto recent = vk::recent_validation_messages();
+    EXPECT_EQ(vk::validation_message_count(), validation_before)
+        << "Vulkan validation messages; the first kept: " << (recent.empty() ? std::string() : recent.front());
+  }
 };
 
 TEST(Hybrid, RandomDealsEqualTheSingleDeviceFrameBitForBit) {

@@ -154,6 +154,7 @@ SchedulerOptions scheduler_options(const std::string& balance) {
         throw Error("RAIO_INJECT_FAULT", "'" + item + "' is not DEVICE@TILES or DEVICE@resolve");
     }
     o.faults.push_back(f);
+    o.wait_for_ready = true;
     if (comma == std::string::npos) break;
     at = comma + 1;
   }

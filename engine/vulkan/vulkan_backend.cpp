@@ -38,8 +38,17 @@ constexpr std::uint32_t kMaxSamplesPerSubmit = 64;
 struct SceneBuffers {
   Buffer triangles, nodes, normals, materials, lights;
   TexelView triangle_texels, node_texels, material_texels;
+  // Shading inputs (shared/bindings.h RAIO_BIND_TEXEL_POOL..TANGENTS); empty when absent.
+  Buffer pool, shading_materials, texture_refs, uvs, colors, tangents;
+  TexelView pool_words, shading_material_texels, texture_ref_texels, uv_texels, color_texels, tangent_texels;
   std::uint32_t triangle_count = 0, node_count = 0, light_count = 0;
   bool has_normals = false;
+};
+
+// The lights' uniform block: RAIO_MAX_LIGHTS lights, then what misses see (bindings.glsl).
+struct LightBlock {
+  gpu::Light lights[gpu::RAIO_MAX_LIGHTS];
+  gpu::SkyParams sky;
 };
 
 // A transient buffer of the graph, made from its declaration.
@@ -70,8 +79,14 @@ class VulkanBackend final : public Backend {
         pipelines_(*ctx_, profile_),
         stamps_(*ctx_),
         slot_(*ctx_, false) {
-    dummy_ = Buffer(*ctx_, 256, kStorage | kTexels | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::device);
-    dummy_texels_ = TexelView(*ctx_, dummy_);
+    // Stand-ins for absent buffers. The validation layer counts a store a kernel holds for a
+    // binding as a write even when the pass never runs it (shade.1's AOV store), so the
+    // stand-in of the writable bindings is never the one a read-only binding or texel view
+    // reads (a read-after-write hazard between passes otherwise).
+    dummy_ = Buffer(*ctx_, 256, kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::device);
+    dummy_read_ = Buffer(*ctx_, 256, kStorage | kTexels, Placement::device);
+    dummy_texels_ = TexelView(*ctx_, dummy_read_);
+    dummy_words_ = TexelView(*ctx_, dummy_read_, VK_FORMAT_R32_UINT, 4);
     camera_ = Buffer(*ctx_, sizeof(gpu::Camera), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, Placement::host);
   }
 
@@ -126,10 +141,11 @@ class VulkanBackend final : public Backend {
     if (scene_.nodes) scene_.node_texels = TexelView(*ctx_, scene_.nodes);
     if (scene_.materials) scene_.material_texels = TexelView(*ctx_, scene_.materials);
     // A uniform block of RAIO_MAX_LIGHTS lights: the shader's static size, zeros past the scene's.
-    std::vector<gpu::Light> lights(gpu::RAIO_MAX_LIGHTS, gpu::Light{});
-    std::copy_n(s.lights.begin(), std::min<std::size_t>(s.lights.size(), gpu::RAIO_MAX_LIGHTS), lights.begin());
-    scene_.lights = make_scene_buffer("lights", lights.data(), lights.size() * sizeof(gpu::Light),
-                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    LightBlock block{};
+    std::copy_n(s.lights.begin(), std::min<std::size_t>(s.lights.size(), gpu::RAIO_MAX_LIGHTS), block.lights);
+    block.sky = s.sky;
+    scene_.lights = make_scene_buffer("lights", &block, sizeof block, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    load_shading_inputs(s);
     scene_.triangle_count = static_cast<std::uint32_t>(s.triangles.size());
     scene_.node_count = static_cast<std::uint32_t>(s.nodes.size());
     scene_.light_count = static_cast<std::uint32_t>(s.lights.size());
@@ -301,12 +317,29 @@ class VulkanBackend final : public Backend {
     }
   }
 
-  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes, VkBufferUsageFlags usage) {
+  // Textures and per-triangle material inputs, as texel buffers (RAIO_FLAG_SHADING_INPUTS).
+  void load_shading_inputs(const PreparedScene& s) {
+    auto texels = [&](const char* what, const auto& v, Buffer& buf, TexelView& view) {
+      buf = make_scene_buffer(what, v.data(), v.size() * sizeof(v[0]), kTexels);
+      if (buf) view = TexelView(*ctx_, buf);
+    };
+    scene_.pool = make_scene_buffer("texel pool", s.textures.words.data(), s.textures.words.size() * 4, kTexels, 4);
+    if (scene_.pool) scene_.pool_words = TexelView(*ctx_, scene_.pool, VK_FORMAT_R32_UINT, 4);
+    texels("texture refs", s.textures.refs, scene_.texture_refs, scene_.texture_ref_texels);
+    texels("shading materials", s.shading_materials, scene_.shading_materials, scene_.shading_material_texels);
+    texels("uvs", s.uvs, scene_.uvs, scene_.uv_texels);
+    texels("colors", s.colors, scene_.colors, scene_.color_texels);
+    texels("tangents", s.tangents, scene_.tangents, scene_.tangent_texels);
+  }
+
+  Buffer make_scene_buffer(const char* what, const void* data, std::size_t bytes, VkBufferUsageFlags usage,
+                           std::size_t texel_bytes = kTexelBytes) {
     if (bytes == 0) return {};
     // The binding the profile reads it through must hold it whole.
     std::size_t limit = ctx_->limits().maxUniformBufferRange;
     if (usage & kStorage) limit = ctx_->limits().maxStorageBufferRange;
-    if ((usage & kTexels) && profile_.texel_reads) limit = std::size_t(ctx_->limits().maxTexelBufferElements) * kTexelBytes;
+    if ((usage & kTexels) && (profile_.texel_reads || !(usage & kStorage)))
+      limit = std::size_t(ctx_->limits().maxTexelBufferElements) * texel_bytes;
     if (bytes > limit)
       throw Error("vulkan", std::string("scene ") + what + " take " + std::to_string(bytes) +
                                 " bytes, more than this device allows for one binding (" + std::to_string(limit) + ")");
@@ -357,6 +390,12 @@ class VulkanBackend final : public Backend {
       case gpu::RAIO_BIND_LIGHTS: return {&scene_.lights, nullptr};
       case gpu::RAIO_BIND_FILM: return {&film_.film(), &film_.film_texels()};
       case gpu::RAIO_BIND_AOV: return {&film_.aov(), nullptr};
+      case gpu::RAIO_BIND_TEXEL_POOL: return {&scene_.pool, &scene_.pool_words};
+      case gpu::RAIO_BIND_SHADING_MATERIALS: return {&scene_.shading_materials, &scene_.shading_material_texels};
+      case gpu::RAIO_BIND_TEXTURE_REFS: return {&scene_.texture_refs, &scene_.texture_ref_texels};
+      case gpu::RAIO_BIND_UVS: return {&scene_.uvs, &scene_.uv_texels};
+      case gpu::RAIO_BIND_COLORS: return {&scene_.colors, &scene_.color_texels};
+      case gpu::RAIO_BIND_TANGENTS: return {&scene_.tangents, &scene_.tangent_texels};
       default: throw Error("vulkan", "no device buffer for a persistent buffer at binding " + std::to_string(binding));
     }
   }
@@ -389,14 +428,25 @@ class VulkanBackend final : public Backend {
     std::vector<std::size_t> set_of(g.pass_count(), 0);
     for (PassId p : g.order()) {
       SetContents c(gpu::RAIO_BINDING_COUNT);
-      for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b)
-        c[b] = gpu::binding_kind(b) == gpu::RAIO_KIND_TEXELS ? Bound{VK_NULL_HANDLE, 0, dummy_texels_.get()}
-                                                              : Bound{dummy_.get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
+      for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b) {
+        const std::uint32_t kind = gpu::binding_kind(b);
+        // The pool's R32_UINT view has a dummy of its own format.
+        c[b] = kind == gpu::RAIO_KIND_TEXELS  ? Bound{VK_NULL_HANDLE, 0, dummy_texels_.get()}
+               : kind == gpu::RAIO_KIND_WORDS ? Bound{VK_NULL_HANDLE, 0, dummy_words_.get()}
+               : b <= gpu::RAIO_BIND_MATERIALS ? Bound{dummy_read_.get(), VK_WHOLE_SIZE, VK_NULL_HANDLE}
+                                              : Bound{dummy_.get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
+      }
       c[gpu::RAIO_BIND_CAMERA] = {camera_.get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
       c[gpu::RAIO_BIND_LIGHTS] = {scene_.lights.get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
       for (const Use& u : g.pass(p).uses) {
         const auto [buf, view] = resource(g, u);
         if (!buf || !*buf) continue;  // absent scene data (no normals): the dummy stays
+        const std::uint32_t kind = gpu::binding_kind(u.binding);
+        if (kind == gpu::RAIO_KIND_TEXELS || kind == gpu::RAIO_KIND_WORDS) {  // a texel-only binding
+          if (!view || !view->get()) throw Error("vulkan", "binding " + std::to_string(u.binding) + " has no texel view");
+          c[u.binding] = {VK_NULL_HANDLE, 0, view->get()};
+          continue;
+        }
         const std::uint32_t twin = gpu::texel_twin(u.binding);
         const bool texel_read = profile_.texel_reads && twin != gpu::RAIO_NO_TWIN && reads(u.access) &&
                                 u.access != Access::indirect;
@@ -475,6 +525,10 @@ class VulkanBackend final : public Backend {
     if (rg.graph.buffer_at(gpu::RAIO_BIND_AOV) == kNoBuffer) f &= ~gpu::RAIO_FLAG_WRITE_AOV;
     if (!scene_.has_normals || rg.graph.buffer_at(gpu::RAIO_BIND_NORMALS) == kNoBuffer) f &= ~gpu::RAIO_FLAG_HAS_NORMALS;
     if (scene_.node_count == 0 || rg.graph.buffer_at(gpu::RAIO_BIND_NODES) == kNoBuffer) f &= ~gpu::RAIO_FLAG_USE_BVH;
+    if (!scene_.shading_materials || !scene_.uvs || rg.graph.buffer_at(gpu::RAIO_BIND_UVS) == kNoBuffer)
+      f &= ~gpu::RAIO_FLAG_SHADING_INPUTS;
+    if (!scene_.colors || rg.graph.buffer_at(gpu::RAIO_BIND_COLORS) == kNoBuffer) f &= ~gpu::RAIO_FLAG_HAS_COLORS;
+    if (!scene_.tangents || rg.graph.buffer_at(gpu::RAIO_BIND_TANGENTS) == kNoBuffer) f &= ~gpu::RAIO_FLAG_HAS_TANGENTS;
     return f;
   }
 
@@ -487,8 +541,8 @@ class VulkanBackend final : public Backend {
   std::size_t pool_sets_ = 0;
   std::vector<VkDescriptorSet> sets_;       // distinct sets of the current graph
   std::vector<VkDescriptorSet> pass_sets_;  // by PassId
-  Buffer dummy_, camera_;
-  TexelView dummy_texels_;
+  Buffer dummy_, dummy_read_, camera_;
+  TexelView dummy_texels_, dummy_words_;
   SceneBuffers scene_;
   std::vector<Transient> transients_;  // by BufferId
   std::vector<VkBuffer> physical_;     // by BufferId
