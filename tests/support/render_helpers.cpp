@@ -1,6 +1,7 @@
 #include "render_helpers.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -13,8 +14,9 @@ RenderResult render_with(const Scene& scene, Backend& backend, const RenderSetti
   return render_frame(job, backend);
 }
 
+// The process id keeps two test runs at once (two checkouts, ctest -j) out of each other's files.
 std::filesystem::path temp_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("raio-test-" + name);
+  auto dir = std::filesystem::temp_directory_path() / ("raio-test-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
