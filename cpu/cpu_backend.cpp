@@ -21,8 +21,11 @@ using Clock = std::chrono::steady_clock;
 
 // Batch-local instances of the graph's transient buffers, made from their declarations: a
 // per-pixel buffer holds a batch's worth, a fixed one (counters) its declared size.
+struct alignas(64) CacheLine {
+  std::uint32_t words[16];
+};
 struct BatchBuffers {
-  std::vector<std::vector<std::uint32_t>> data;  // by BufferId; empty for persistent buffers
+  std::vector<std::vector<CacheLine>> data;  // by BufferId; empty for persistent buffers
   std::vector<std::uint8_t> occluded;            // occlude's answers, one per shadow slot
   const RenderGraph* graph = nullptr;
   void prepare(const RenderGraph& rg, std::size_t batch) {
@@ -35,7 +38,7 @@ struct BatchBuffers {
       const BufferDecl& d = g.buffer(b);
       if (d.lifetime != Lifetime::transient) continue;
       const std::size_t elements = d.per_pixel ? d.per_pixel * batch : d.capacity;
-      data[b].assign((elements * d.element_size + 3) / 4, 0u);
+      data[b].assign((elements * d.element_size + 63) / 64, CacheLine{});
       if (d.per_pixel) shadows = std::max(shadows, elements);  // the shadow slots are the largest queue
     }
     occluded.assign(shadows, 0);
@@ -46,7 +49,7 @@ struct BatchBuffers {
   }
   void zero(const FrameGraph& g) {
     for (BufferId b = 0; b < g.buffer_count(); ++b)
-      if (g.buffer(b).zeroed) std::fill(data[b].begin(), data[b].end(), 0u);
+      if (g.buffer(b).zeroed) std::fill(data[b].begin(), data[b].end(), CacheLine{});
   }
 };
 
@@ -247,9 +250,13 @@ class CpuBackend final : public Backend {
   }
 
   template <bool Inputs>
-  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& fp, const gpu::Camera& cam, Target target,
-                      BatchBuffers& buf, const gpu::RayItem* rays, std::size_t n, std::uint32_t* counters) const {
-    const gpu::SceneView& scene = view_;
+  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& frame, const gpu::Camera& camera,
+                      Target target, BatchBuffers& buf, const gpu::RayItem* rays, std::size_t n,
+                      std::uint32_t* counters) const {
+    // Copies no store in the loop can alias: the shared formulas read their fields per item.
+    const gpu::FrameParams fp = frame;
+    const gpu::Camera cam = camera;
+    const gpu::SceneView scene = view_;
     const PassDecl& p = g.pass(pid);
     const gpu::HitItem* hits = buf.at<gpu::HitItem>(at(g, pid, gpu::RAIO_BIND_HITS));
     gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "shared/exact_pow.h"
+#include "shared/exact_trig.h"
 
 using namespace raio::gpu;
 
@@ -36,4 +37,31 @@ TEST(ExactPow, MatchesTheLibraryToAFewUlps) {
   EXPECT_EQ(exact_pow(0.5f, 3.0f), 0.125f);
   EXPECT_EQ(exact_pow(0.25f, 0.5f), 0.5f);
   EXPECT_EQ(exact_pow(1e-20f, 100.0f), 0.0f);
+}
+
+// exact_atan2 / exact_acos (kernels/shared/exact_trig.h), the environment lookup's angles:
+// against the library in double over every quadrant, the axes and the poles.
+TEST(ExactTrig, MatchesTheLibraryToAFewTenMillionthsOfARadian) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> coord(-1.0f, 1.0f);
+  double worst_atan = 0.0, worst_acos = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const float y = coord(rng), x = coord(rng);
+    const double a = std::abs(double(exact_atan2(y, x)) - std::atan2(double(y), double(x)));
+    worst_atan = std::max(worst_atan, a);
+    ASSERT_LT(a, 1e-6) << "atan2(" << y << ", " << x << ")";
+    const double c = std::abs(double(exact_acos(x)) - std::acos(double(x)));
+    worst_acos = std::max(worst_acos, c);
+    ASSERT_LT(c, 2e-6) << "acos(" << x << ")";  // near +-1, acos' slope makes x's rounding show
+  }
+  std::printf("worst error: atan2 %.3g rad, acos %.3g rad\n", worst_atan, worst_acos);
+  constexpr double kPi = 3.14159265358979;
+  EXPECT_EQ(exact_atan2(0.0f, 0.0f), 0.0f);
+  EXPECT_NEAR(exact_atan2(0.0f, -1.0f), kPi, 1e-6);
+  EXPECT_NEAR(exact_atan2(1.0f, 0.0f), kPi / 2, 1e-6);
+  EXPECT_NEAR(exact_atan2(-1.0f, 0.0f), -kPi / 2, 1e-6);
+  EXPECT_NEAR(exact_atan2(1.0f, 1.0f), kPi / 4, 1e-6);
+  EXPECT_NEAR(exact_acos(1.0f), 0.0, 1e-7);
+  EXPECT_NEAR(exact_acos(-1.0f), kPi, 1e-6);
+  EXPECT_NEAR(exact_acos(0.0f), kPi / 2, 1e-6);
 }

@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <memory>
+
+#include <OpenImageIO/imageio.h>
 
 #include "cpu/cpu_backend.h"
 #include "engine/error.h"
+#include "engine/gltf_loader.h"
 #include "engine/renderer.h"
 #include "engine/tile_scheduler.h"
 #include "engine/vulkan/vulkan_backend.h"
@@ -129,6 +133,83 @@ TEST(Hybrid, RandomDealsEqualTheSingleDeviceFrameBitForBit) {
         EXPECT_GE(got.stats.devices[1].transfers.to_host,
                   std::uint64_t(got.stats.devices[1].share * pixels + 0.5) * (sizeof(glm::vec4) + sizeof(gpu::AovItem)));
       }
+  }
+}
+
+// The asset features (issue 11) on both devices at once: textures (bilinear, mipmapped by the
+// ray cone), vertex colours, emission, alpha cut-outs for camera and shadow rays, back-face
+// culling, a background and a rotated environment seen by a perspective camera's misses; each
+// with random deals of tiles to the CPU and lavapipe, bit for bit against the CPU alone.
+Scene corpus(const char* name) {
+  return load_gltf_file(std::filesystem::path(RAIO_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / name);
+}
+
+// BoxTextured with every third texel of its base colour cleared and every triangle a MASK
+// cut-out at 0.5 (half of them single-sided too): rays pass through the clear texels.
+Scene cut_out_box() {
+  Scene s = corpus("khronos-BoxTextured.glb");
+  for (gpu::ShadingMaterial& m : s.shading_materials) m.alpha_cutoff = 0.5f;
+  for (std::size_t i = 0; i < s.triangles.size(); ++i)
+    s.triangles[i].flags |= gpu::RAIO_TRI_ALPHA_MASK | (i % 2 ? gpu::RAIO_TRI_CULL_BACK : 0u);
+  for (const gpu::ShadingMaterial& m : s.shading_materials) {
+    if (m.base_texture == gpu::RAIO_NO_TEXTURE) continue;
+    const gpu::TextureRef& t = s.textures.refs[m.base_texture];
+    const std::uint32_t texels = (t.size & 0xffffu) * (t.size >> 16);
+    for (std::uint32_t k = 0; k < texels; k += 3) s.textures.words[t.offset + k] &= 0x00ffffffu;
+  }
+  return s;
+}
+
+std::filesystem::path environment_exr() {
+  const auto dir = test::temp_dir("hybrid-env");
+  const int w = 32, h = 16;
+  std::vector<float> px(std::size_t(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) px[(std::size_t(y) * w + x) * 3 + c] = 0.05f * float((x * 7 + y * 3 + c) % 11);
+  const auto path = dir / "env.exr";
+  auto out = OIIO::ImageOutput::create(path.string());
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+  out->open(path.string(), spec);
+  out->write_image(OIIO::TypeDesc::FLOAT, px.data());
+  out->close();
+  return path;
+}
+
+TEST(Hybrid, AssetFeaturesEqualTheSingleDeviceFrameBitForBit) {
+  Devices d;
+  const std::string env = environment_exr().string();
+  struct Case {
+    const char* name;
+    Scene scene;
+    bool sky;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"textured box", corpus("khronos-BoxTextured.glb"), false});
+  cases.push_back({"texture settings", corpus("khronos-TextureSettingsTest.glb"), true});
+  cases.push_back({"vertex colours", corpus("khronos-BoxVertexColors.glb"), false});
+  cases.push_back({"emission", corpus("khronos-EmissiveStrengthTest.glb"), true});
+  cases.push_back({"cut-outs", cut_out_box(), true});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    RenderSettings rs = settings(80, 56, 2);
+    rs.depth = 2;
+    if (c.sky) {
+      rs.environment = env;
+      rs.environment_rotation = 37.0f;
+      rs.environment_scale = 1.5f;
+    } else {
+      rs.background = {0.1f, 0.2f, 0.3f};
+    }
+    const RenderResult want = on(c.scene, rs, {d.cpu.get()});
+    for (std::uint64_t seed : {5u, 6u}) {
+      RenderSettings r = rs;
+      r.max_tile_pixels = seed == 5 ? 0 : 333;
+      SchedulerOptions o;
+      o.random_deal = seed;
+      EXPECT_TRUE(same_bits(want, on(c.scene, r, {d.cpu.get(), d.vk.get()}, o))) << "seed " << seed;
+    }
+    EXPECT_TRUE(same_bits(want, on(c.scene, rs, {d.vk.get()})));
   }
 }
 

@@ -19,7 +19,10 @@ RAIO_FN vec3 phong_brdf(RAIO_IN(Material) m, vec3 n, vec3 wi, vec3 wo) {
   if (c > 0.0f && (m.specular.x > 0.0f || m.specular.y > 0.0f || m.specular.z > 0.0f)) {
     float s = m.shininess;
     // The paper skips pow() at shininess 1, and so do we: c^1 is c exactly.
-    f += m.specular * ((s + 2.0f) / (2.0f * RAIO_PI) * (s == 1.0f ? c : exact_pow(c, s)));
+    // The lobe's normalization as a product with a folded constant: a division by a constant
+    // is rounded differently by lavapipe than by the CPU (seen at shininess 1), a product is
+    // the same everywhere.
+    f += m.specular * ((s + 2.0f) * (0.5f / RAIO_PI) * (s == 1.0f ? c : exact_pow(c, s)));
   }
   return f;
 }

@@ -3,6 +3,7 @@
 // level of detail is the ray cone's spread angle against the angle of one texel row.
 #ifndef RAIO_SKY_H
 #define RAIO_SKY_H
+#include "exact_trig.h"
 #include "layout.h"
 #include "phong.h"
 #include "scene_access.h"
@@ -13,8 +14,8 @@ RAIO_NAMESPACE_BEGIN
 // Texture coordinates of direction d (unit) in the environment: u grows with the azimuth
 // from -Z towards +X, v from +Y (0) to -Y (1).
 RAIO_FN vec2 environment_uv(vec3 d) {
-  float u = 0.5f + atan(d.x, -d.z) * (0.5f / RAIO_PI);
-  float v = acos(clamp(d.y, -1.0f, 1.0f)) * (1.0f / RAIO_PI);
+  float u = 0.5f + exact_atan2(d.x, -d.z) * (0.5f / RAIO_PI);
+  float v = exact_acos(clamp(d.y, -1.0f, 1.0f)) * (1.0f / RAIO_PI);
   return vec2(u, v);
 }
 

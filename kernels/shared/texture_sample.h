@@ -65,10 +65,12 @@ RAIO_FN vec4 fetch_texel(RAIO_SCENE_PARAMS uint first, uint w, int x, int y, uin
   uint r = t & 255u;
   uint g = (t >> 8u) & 255u;
   uint b = (t >> 16u) & 255u;
-  float a = float(t >> 24u) / 255.0f;
+  // Products with the folded 1/255, not divisions by 255: lavapipe rounds a division by a
+  // constant differently from the CPU, a product is the same on both.
+  float a = float(t >> 24u) * (1.0f / 255.0f);
   if ((sampling & RAIO_SAMPLER_SRGB) != 0u)
     return vec4(srgb_decode(RAIO_SCENE_ARGS r), srgb_decode(RAIO_SCENE_ARGS g), srgb_decode(RAIO_SCENE_ARGS b), a);
-  return vec4(float(r) / 255.0f, float(g) / 255.0f, float(b) / 255.0f, a);
+  return vec4(float(r) * (1.0f / 255.0f), float(g) * (1.0f / 255.0f), float(b) * (1.0f / 255.0f), a);
 }
 
 // One mip level, NEAREST or bilinear, texel centres at half-integers (glTF/OpenGL convention;
