@@ -17,6 +17,12 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries also go into the Python module (a shared object) and other people's programs.
+# Nothing here is interposed at run time (the libraries are static), so -fPIC keeps -fPIE's
+# inlining of a file's own functions.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
+include(GNUInstallDirs)
 
 # Portable x86-64 by default; both backends must round alike, so no contraction, no fast-math.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
@@ -89,6 +95,7 @@ add_subdirectory(apps)
 if(RAIO_BUILD_BENCH)
   add_subdirectory(tools)
 endif()
+include(tools/package/package.cmake)
 if(RAIO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -3,7 +3,7 @@
 find_program(SPIRV_VAL spirv-val REQUIRED)
 
 add_library(raio_kernel_headers INTERFACE)
-target_include_directories(raio_kernel_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(raio_kernel_headers INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(raio_kernel_headers INTERFACE glm::glm)
 
 file(GLOB RAIO_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.comp)
@@ -43,5 +43,5 @@ endforeach()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/kernel_registry.cpp.in ${registry} @ONLY)
 
 add_library(raio_kernels STATIC ${embedded} ${registry})
-target_include_directories(raio_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(raio_kernels PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(raio_kernels PUBLIC raio_kernel_headers)

@@ -10,5 +10,5 @@ add_custom_command(
   VERBATIM)
 file(GLOB RAIO_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(raio_scenes STATIC ${gen} ${RAIO_SCENE_SOURCES})
-target_include_directories(raio_scenes PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(raio_scenes PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(raio_scenes PUBLIC raio_engine)

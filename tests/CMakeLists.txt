@@ -40,6 +40,15 @@ endforeach()
 
 add_subdirectory(fuzz)
 
+# The package as someone else's project sees it (tests/consumer/run.sh). Not in sanitizer or
+# fuzzing builds: their static libraries need the instrumented runtime in every consumer.
+if(NOT RAIO_SANITIZE AND NOT RAIO_FUZZ)
+  add_test(NAME consumer_project
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+  set_tests_properties(consumer_project PROPERTIES LABELS consumer TIMEOUT 300)
+endif()
+
 if(RAIO_SANITIZE MATCHES "address|leak")
   # Built without sanitizers: it is preloaded into uninstrumented processes too (xvfb-run, python).
   add_library(raio_keep_loaded SHARED sanitizer/keep_loaded.cpp)

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "backend_choice.h"
+#include "data_files.h"
 #include "cpu/cpu_backend.h"
 #include "engine/error.h"
 #include "engine/temp_file.h"
@@ -108,12 +109,8 @@ void write_file(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-// tools/charts.py beside this source tree; __FILE__ is absolute in this project's builds.
-std::filesystem::path charts_script() {
-  const std::filesystem::path p = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "tools" / "charts.py";
-  if (!std::filesystem::exists(p)) throw Error("--chart", "cannot find the chart script " + p.string());
-  return p;
-}
+// tools/charts.py, installed as share/raio/charts.py beside the executable (data_files.h).
+std::filesystem::path charts_script() { return data_file("charts.py", "--chart"); }
 
 std::string quoted(const std::string& s) {
   std::string q = "'";

@@ -1,6 +1,6 @@
 file(GLOB RAIO_VULKAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(RAIO_VULKAN_SOURCES)
   add_library(raio_vulkan STATIC ${RAIO_VULKAN_SOURCES})
-  target_include_directories(raio_vulkan PUBLIC ${CMAKE_SOURCE_DIR})
+  target_include_directories(raio_vulkan PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>)
   target_link_libraries(raio_vulkan PUBLIC raio_engine raio_kernels Vulkan::Vulkan)
 endif()
