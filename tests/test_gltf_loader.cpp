@@ -420,13 +420,14 @@ TEST(GltfLoader, MaterialsFollowDocsMaterialsMd) {
   EXPECT_TRUE(near(a.specular, {0.23f, 0.18f, 0.13f}));
   EXPECT_NEAR(a.shininess, 30.0f, 1e-4f);
   EXPECT_TRUE(near(a.mirror, {0, 0, 0}));
-  EXPECT_TRUE(near(a.ambient, a.diffuse));
+  EXPECT_TRUE(near(a.ambient, a.diffuse + a.specular));  // no mirror: the lobe's weight too
   // A smooth metal: no diffuse, mirror = base, shininess clamped to 10000.
   const auto& b = s.materials[s.triangles[1].material];
   EXPECT_TRUE(near(b.diffuse, {0, 0, 0}));
   EXPECT_TRUE(near(b.mirror, {0.9f, 0.8f, 0.7f}));
   EXPECT_TRUE(near(b.specular, {0.9f, 0.8f, 0.7f}));
   EXPECT_FLOAT_EQ(b.shininess, 10000.0f);
+  EXPECT_TRUE(near(b.ambient, {0, 0, 0}));  // a mirror's reflection is traced, not ambient
   // extras.raio overrides every field exactly.
   const auto& c = s.materials[s.triangles[2].material];
   EXPECT_TRUE(near(c.ambient, {0.1f, 0.2f, 0.3f}));
@@ -441,7 +442,7 @@ TEST(GltfLoader, MaterialsFollowDocsMaterialsMd) {
   EXPECT_EQ(d.shininess, def.shininess);
 }
 
-TEST(GltfLoader, TexturesAreIgnoredWithOneWarning) {
+TEST(GltfLoader, MissingImageIsOneWarningAndFactorsStay) {
   GltfWriter w;
   int pos = w.add_vec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
   w.doc()["images"] = {{{"uri", "missing.png"}}};
@@ -454,8 +455,13 @@ TEST(GltfLoader, TexturesAreIgnoredWithOneWarning) {
   w.add_node({{"mesh", w.add_mesh(json::array({p1, p2}))}});
   Scene s = load(w);
   int warned = 0;
-  for (const auto& msg : s.warnings) warned += msg.find("textures are not supported") != std::string::npos;
+  for (const auto& msg : s.warnings)
+    warned += msg.find("image 0") != std::string::npos && msg.find("missing.png") != std::string::npos;
   EXPECT_EQ(warned, 1);
+  // Both materials keep their factors: no texture bound, nothing varies per hit.
+  ASSERT_EQ(s.shading_materials.size(), 0u);
+  EXPECT_TRUE(s.textures.refs.empty());
+  for (const auto& t : s.triangles) EXPECT_EQ(t.flags & raio::gpu::RAIO_TRI_VARYING, 0u);
 }
 
 TEST(GltfLoader, DegenerateAndNonFiniteTrianglesAreDroppedAndCounted) {

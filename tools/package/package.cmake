@@ -53,7 +53,7 @@ install(FILES ${CMAKE_BINARY_DIR}/package/RaioConfig.cmake ${CMAKE_BINARY_DIR}/p
 
 # pkg-config: the libraries are static, so every dependency is a public requirement.
 set(raio_pc_libs "-lraio_scenes -lraio_cpu")
-set(raio_pc_requires "glm nlohmann_json tbb OpenImageIO tinygltf")
+set(raio_pc_requires "glm nlohmann_json tbb OpenImageIO tinygltf draco")
 if(TARGET raio_vulkan)
   set(raio_pc_libs "-lraio_scenes -lraio_vulkan -lraio_kernels -lraio_cpu")
   string(APPEND raio_pc_requires " vulkan")
