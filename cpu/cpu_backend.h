@@ -18,5 +18,7 @@ std::unique_ptr<Backend> make_cpu_backend(int threads, std::size_t batch_pixels 
 
 // "x86-64, AVX2" style summary of the CPU the backend runs on.
 std::string cpu_description();
+// The SIMD form the traversal takes on this CPU, e.g. "AVX2 (8-wide nodes, 8-ray packets)".
+std::string simd_path();
 
 }  // namespace raio::cpu

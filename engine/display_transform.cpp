@@ -11,7 +11,7 @@ std::uint32_t parse_tonemap(const std::string& name) {
   if (name == "clamp") return gpu::RAIO_TONEMAP_CLAMP;
   if (name == "pbr-neutral") return gpu::RAIO_TONEMAP_PBR_NEUTRAL;
   if (name == "agx") return gpu::RAIO_TONEMAP_AGX;
-  throw Error("--tonemap", "unknown tone mapping '" + name + "' (clamp, pbr-neutral, agx)");
+  throw UsageError("--tonemap", "unknown tone mapping '" + name + "' (clamp, pbr-neutral, agx)");
 }
 
 void apply_display_transform(std::vector<glm::vec3>& image, const DisplayTransform& t) {

@@ -16,4 +16,11 @@ class Error : public std::runtime_error {
   std::string where_;
 };
 
+// A command line asking for something that cannot be: an unknown name or a value out of
+// range. The apps exit with 2 for it (the usage-error convention), 1 for every other Error.
+class UsageError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace raio

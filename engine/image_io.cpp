@@ -36,11 +36,11 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
   else if (ext == ".exr")
     fmt = ImageFormat::exr;
   else
-    throw Error(where, "unsupported output format '" + ext + "' (use .png or .exr)");
+    throw UsageError(where, "unsupported output format '" + ext + "' (use .png or .exr)");
   for (const auto& a : aovs) {
     if (std::find(kAovNames.begin(), kAovNames.end(), a) == kAovNames.end())
-      throw Error("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
-    if (fmt != ImageFormat::exr) throw Error(where, "AOV channels need an .exr output");
+      throw UsageError("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
+    if (fmt != ImageFormat::exr) throw UsageError(where, "AOV channels need an .exr output");
   }
   check_writable_file(path);
   return fmt;

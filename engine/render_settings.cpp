@@ -10,32 +10,34 @@ namespace raio {
 void validate(const RenderSettings& s) {
   auto side = [](const char* flag, std::uint32_t v) {
     if (v == 0 || v > kMaxImageSide)
-      throw Error(flag, std::to_string(v) + " is out of range (1.." + std::to_string(kMaxImageSide) + ")");
+      throw UsageError(flag, std::to_string(v) + " is out of range (1.." + std::to_string(kMaxImageSide) + ")");
   };
   side("--width", s.width);
   side("--height", s.height);
   if (std::uint64_t(s.width) * s.height > kMaxImagePixels)
-    throw Error("--width x --height", std::to_string(std::uint64_t(s.width) * s.height) +
+    throw UsageError("--width x --height", std::to_string(std::uint64_t(s.width) * s.height) +
                                           " pixels: more than the limit of 2^28 (268435456)");
   if (s.spp == 0 || s.spp > kMaxSpp)
-    throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
+    throw UsageError("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
   auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   if (!finite3(s.background) || s.background.x < 0 || s.background.y < 0 || s.background.z < 0)
-    throw Error("--background", "must be three finite numbers >= 0");
+    throw UsageError("--background", "must be three finite numbers >= 0");
   if (!finite3(s.ambient) || s.ambient.x < 0 || s.ambient.y < 0 || s.ambient.z < 0)
-    throw Error("--ambient", "must be finite and >= 0 (or 'env')");
-  if (!std::isfinite(s.environment_rotation)) throw Error("--environment-rotation", "must be a finite number of degrees");
+    throw UsageError("--ambient", "must be finite and >= 0 (or 'env')");
+  if (!std::isfinite(s.environment_rotation)) throw UsageError("--environment-rotation", "must be a finite number of degrees");
   if (!std::isfinite(s.environment_scale) || s.environment_scale < 0)
-    throw Error("--environment-scale", "must be a finite number >= 0");
+    throw UsageError("--environment-scale", "must be a finite number >= 0");
   if (s.ambient_from_environment && s.environment.empty())
-    throw Error("--ambient", "'env' needs --environment FILE");
+    throw UsageError("--ambient", "'env' needs --environment FILE");
+  if (s.camera < -1)
+    throw UsageError("--camera", std::to_string(s.camera) + " is not a camera index (-1: the first, or auto-framed)");
   if (s.depth > kMaxDepth)
-    throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
+    throw UsageError("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
 }
 
 void validate_threads(long threads, const char* flag, long min_threads) {
   if (threads < min_threads || threads > kMaxThreads)
-    throw Error(flag, std::to_string(threads) + " is out of range (" + std::to_string(min_threads) + ".." +
+    throw UsageError(flag, std::to_string(threads) + " is out of range (" + std::to_string(min_threads) + ".." +
                           std::to_string(kMaxThreads) + (min_threads == 0 ? "; 0: all hardware threads)" : ")"));
 }
 

@@ -23,7 +23,7 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   CameraDesc desc;
   if (settings.camera >= 0) {
     if (std::size_t(settings.camera) >= scene.cameras.size())
-      throw Error("--camera", std::to_string(settings.camera) + " is out of range: " + scene.source + " has " +
+      throw UsageError("--camera", std::to_string(settings.camera) + " is out of range: " + scene.source + " has " +
                                   std::to_string(scene.cameras.size()) + " camera(s)");
     desc = scene.cameras[std::size_t(settings.camera)];
   } else if (!scene.cameras.empty()) {
