@@ -15,7 +15,7 @@ PACKAGES=(build-essential cmake ninja-build pkg-config libvulkan-dev mesa-vulkan
   vulkan-validationlayers glslang-tools glslang-dev spirv-tools libglm-dev libglfw3-dev
   libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev openimageio-tools
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev libcli11-dev libfmt-dev
-  xvfb xauth imagemagick python3-matplotlib libdraco-dev)
+  xvfb xauth imagemagick python3-matplotlib libdraco-dev help2man)
 # Only the sanitizer jobs need these (libFuzzer and the sanitizer runtimes come with clang).
 SANITIZE_PACKAGES=(clang-14 libclang-rt-14-dev llvm-14)
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "cpu/cpu_backend.h"
+#include "log.h"
 #ifdef RAIO_HAS_VULKAN
 #include "engine/vulkan/vulkan_backend.h"
 #endif
@@ -42,6 +43,7 @@ void print_devices() {
 
 void add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "List the Vulkan devices and the CPU");
+  add_log_options(*cmd);
   cmd->callback([] {
     print_devices();
     std::printf("cpu: %s\n", cpu::cpu_description().c_str());

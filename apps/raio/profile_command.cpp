@@ -12,7 +12,10 @@
 #include <unistd.h>
 
 #include "backend_choice.h"
+#include "completion.h"
 #include "data_files.h"
+#include "log.h"
+#include "suggest.h"
 #include "cpu/cpu_backend.h"
 #include "engine/error.h"
 #include "engine/temp_file.h"
@@ -33,9 +36,14 @@ std::vector<Engine> engines_for(const ProfileOptions& o) {
 #endif
   }
   std::vector<int> threads = o.threads;
+  // The profiler measures what it is asked to, oversubscribed or not; it only says so.
+  const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+  for (int t : threads)
+    if (t > hw)
+      log_note("--threads " + std::to_string(t) + ": more than the " + std::to_string(hw) +
+               " hardware threads (oversubscribed)");
   if (threads.empty()) {
     threads.push_back(1);
-    const int hw = int(std::thread::hardware_concurrency());
     if (hw > 1) threads.push_back(hw);
   }
   return make_engines(expand_configs(backends, threads), o.device, o.validation);
@@ -135,15 +143,16 @@ void draw_chart(const std::string& chart, const std::string& json_path) {
 void run(ProfileOptions o) {
   const int modes = int(!o.suite.empty()) + int(o.accuracy) + int(o.stability);
   if (modes > 1) throw Error("profile", "choose one of --suite, --accuracy, --stability");
-  if (!o.suite.empty() && o.suite != "paper") throw Error("--suite", "unknown suite '" + o.suite + "' (paper)");
-  if (o.runs < 1) throw Error("--runs", "must be at least 1");
+  if (!o.suite.empty() && o.suite != "paper")
+    throw UsageError("--suite", "unknown suite '" + o.suite + "'" + did_you_mean(o.suite, {"paper"}) + " (paper)");
+  if (o.runs < 1) throw UsageError("--runs", "must be at least 1");
   if (!o.chart.empty()) {
     const auto ext = std::filesystem::path(o.chart).extension().string();
-    if (ext != ".png" && ext != ".svg") throw Error("--chart", o.chart + ": the chart must be .png or .svg");
+    if (ext != ".png" && ext != ".svg") throw UsageError("--chart", o.chart + ": the chart must be .png or .svg");
     charts_script();
   }
   for (std::uint32_t s : o.spp_list)
-    if (s < 1) throw Error("--spp-list", "samples per pixel must be at least 1");
+    if (s < 1) throw UsageError("--spp-list", "samples per pixel must be at least 1");
   // Mode defaults keep each mode well under a minute on two cores; flags still win.
   if (o.accuracy || o.stability) {
     if (!o.width_set) o.settings.width = o.stability ? 64 : 64;
@@ -185,7 +194,7 @@ void add_profile_command(CLI::App& app) {
   auto intersect = std::make_shared<std::string>("watertight");
   auto accel = std::make_shared<std::string>("auto");
   CLI::App* cmd = app.add_subcommand("profile", "Time every stage on every backend; the paper's suite; accuracy; stability");
-  cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str();
+  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str());
   cmd->add_option("--backend", o->backends, "Backends to compare (cpu,vulkan; default: cpu and any Vulkan device)")
       ->delimiter(',');
   cmd->add_option("--threads", o->threads, "CPU thread counts to compare (default: 1 and all)")->delimiter(',');
@@ -202,10 +211,10 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--seed", o->settings.seed, "Sample seed")->capture_default_str();
   cmd->add_option("--intersect", *intersect, "watertight or mt-epsilon")->capture_default_str();
   cmd->add_option("--accel", *accel, "auto, bvh or list")->capture_default_str();
-  cmd->add_option("--json", o->json, "Write the results as JSON");
-  cmd->add_option("--csv", o->csv, "Write the results as CSV");
-  cmd->add_option("--trace", o->trace, "Write a Chrome trace (chrome://tracing, Perfetto)");
-  cmd->add_option("--chart", o->chart, "Draw a chart (.png or .svg) with tools/charts.py");
+  complete_files(cmd->add_option("--json", o->json, "Write the results as JSON"));
+  complete_files(cmd->add_option("--csv", o->csv, "Write the results as CSV"));
+  complete_files(cmd->add_option("--trace", o->trace, "Write a Chrome trace (chrome://tracing, Perfetto)"));
+  complete_files(cmd->add_option("--chart", o->chart, "Draw a chart (.png or .svg) with tools/charts.py"));
   cmd->add_option("--suite", o->suite, "Run a test suite: paper (F5-F9)");
   cmd->add_option("--baseline", o->baseline, "Configuration the suite's speed-ups are relative to (default: the first)");
   cmd->add_flag("--accuracy", o->accuracy, "Frame time against error from a reference, over spp, method, accel, backend");
@@ -219,9 +228,10 @@ void add_profile_command(CLI::App& app) {
   cmd->add_flag("--stability", o->stability, "Count holes, double hits, acne and drift on known failure cases");
   cmd->add_option("--accumulation-spp", o->accumulation_spp, "--stability: samples of the float accumulation case")
       ->capture_default_str();
-  cmd->add_flag("-q,--quiet", o->quiet, "No table");
+  add_log_options(*cmd);
   cmd->callback([=] {
     ProfileOptions p = *o;
+    p.quiet = !log_enabled(LogLevel::info);
     p.width_set = w->count() > 0;
     p.height_set = h->count() > 0;
     p.runs_set = runs->count() > 0;
@@ -230,7 +240,8 @@ void add_profile_command(CLI::App& app) {
     else if (*intersect == "mt-epsilon")
       p.settings.method = IntersectMethod::mt_epsilon;
     else
-      throw Error("--intersect", "unknown method '" + *intersect + "' (watertight, mt-epsilon)");
+      throw UsageError("--intersect", "unknown method '" + *intersect + "'" +
+                                          did_you_mean(*intersect, {"watertight", "mt-epsilon"}) + " (watertight, mt-epsilon)");
     if (*accel == "auto")
       p.settings.accel = Accel::auto_select;
     else if (*accel == "bvh")
@@ -238,7 +249,8 @@ void add_profile_command(CLI::App& app) {
     else if (*accel == "list")
       p.settings.accel = Accel::list;
     else
-      throw Error("--accel", "unknown acceleration '" + *accel + "' (auto, bvh, list)");
+      throw UsageError("--accel", "unknown acceleration '" + *accel + "'" + did_you_mean(*accel, {"auto", "bvh", "list"}) +
+                                      " (auto, bvh, list)");
     run(p);
   });
 }

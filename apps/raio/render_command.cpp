@@ -1,5 +1,6 @@
 #include "render_command.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,14 +10,18 @@
 #include <span>
 
 #include "backend_choice.h"
+#include "completion.h"
 #include "engine/display_transform.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "engine/stats_json.h"
 #include "engine/temp_file.h"
+#include "log.h"
 #include "progress.h"
 #include "scene_source.h"
+#include "suggest.h"
+#include "thread_count.h"
 
 namespace raio::app {
 namespace {
@@ -31,7 +36,6 @@ struct RenderOptions {
   std::string stats;
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
-  bool quiet = false;
   bool allow_external_uris = false;
   std::string ambient;     // grey level, R,G,B or env
   std::string background;  // R,G,B or a grey level
@@ -51,14 +55,20 @@ glm::vec3 parse_color(const std::string& text, const char* flag) {
     char* end = nullptr;
     const float f = std::strtof(part.c_str(), &end);
     if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f))
-      throw Error(flag, "'" + text + "' is not a number or R,G,B");
+      throw UsageError(flag, "'" + text + "' is not a number or R,G,B");
     v.push_back(f);
     if (comma == std::string::npos) break;
     at = comma + 1;
   }
   if (v.size() == 1) return glm::vec3(v[0]);
-  if (v.size() != 3) throw Error(flag, "'" + text + "' must be one number or three (R,G,B)");
+  if (v.size() != 3) throw UsageError(flag, "'" + text + "' must be one number or three (R,G,B)");
   return glm::vec3(v[0], v[1], v[2]);
+}
+
+std::string ms_since(std::chrono::steady_clock::time_point t0) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  return buf;
 }
 
 std::string stage_summary(const FrameStats& s) {
@@ -78,7 +88,8 @@ void run(const RenderOptions& o) {
   else if (o.intersect == "mt-epsilon")
     s.method = IntersectMethod::mt_epsilon;
   else
-    throw Error("--intersect", "unknown method '" + o.intersect + "' (watertight, mt-epsilon)");
+    throw UsageError("--intersect", "unknown method '" + o.intersect + "'" +
+                                        did_you_mean(o.intersect, {"watertight", "mt-epsilon"}) + " (watertight, mt-epsilon)");
   if (o.accel == "auto")
     s.accel = Accel::auto_select;
   else if (o.accel == "bvh")
@@ -86,7 +97,8 @@ void run(const RenderOptions& o) {
   else if (o.accel == "list")
     s.accel = Accel::list;
   else
-    throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
+    throw UsageError("--accel", "unknown acceleration '" + o.accel + "'" + did_you_mean(o.accel, {"auto", "bvh", "list"}) +
+                                    " (auto, bvh, list)");
   s.aov = !o.aov.empty();
   if (o.ambient == "env")
     s.ambient_from_environment = true;
@@ -96,10 +108,11 @@ void run(const RenderOptions& o) {
   DisplayTransform display;
   display.tonemap = parse_tonemap(o.tonemap);
   if (!std::isfinite(o.exposure) || std::abs(o.exposure) > 64.0f)
-    throw Error("--exposure", "must be a finite number of stops in [-64, 64]");
+    throw UsageError("--exposure", "must be a finite number of stops in [-64, 64]");
   display.exposure = o.exposure;
   validate(s);
-  validate_threads(o.backend.threads);
+  BackendRequest backend = o.backend;
+  backend.threads = thread_count(o.backend.threads);
   // Everything that can fail cheaply fails before the render starts.
   const ImageFormat format = check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
@@ -107,30 +120,34 @@ void run(const RenderOptions& o) {
   gltf.allow_external_uris = o.allow_external_uris;
   gltf.scene = o.scene_index;
   gltf.textures = !o.no_textures;
+  const auto t_load = std::chrono::steady_clock::now();
   Scene scene = load_scene_spec(o.scene, gltf);
-  if (!o.quiet)
-    for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
-  if (!o.quiet && (scene.dropped_degenerate || scene.dropped_nonfinite))
-    std::fprintf(stderr, "raio: warning: %s: dropped %zu zero-area and %zu non-finite triangles\n",
-                 scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
+  for (const auto& w : scene.warnings) log_warning(scene.source + ": " + w);
+  if (scene.dropped_degenerate || scene.dropped_nonfinite)
+    log_warning(scene.source + ": dropped " + std::to_string(scene.dropped_degenerate) + " zero-area and " +
+                std::to_string(scene.dropped_nonfinite) + " non-finite triangles");
+  log_debug(scene.source + ": loaded in " + ms_since(t_load) + ", " + std::to_string(scene.triangles.size()) +
+            " triangles, " + std::to_string(scene.cameras.size()) + " camera(s)");
+  const auto t_job = std::chrono::steady_clock::now();
   RenderJob job = make_render_job(scene, s);
+  log_debug("prepared in " + ms_since(t_job) + ": " + (job.prepared.uses_bvh ? "bvh" : "list") + ", " +
+            std::to_string(job.prepared.nodes.size()) + " nodes, " + std::to_string(job.prepared.lights.size()) +
+            " light(s), camera '" + job.camera_name + "'");
   if (!o.print_graph.empty()) {
     const std::size_t tile = std::min<std::size_t>(std::size_t(s.width) * s.height, 1u << 20);
     RenderGraph g = graph_for(job, tile);
     std::cout << (o.print_graph == "dot" ? g.graph.to_graphviz() : g.graph.to_text());
   }
 
-  BackendChoice choice = choose_backend(o.backend);
+  BackendChoice choice = choose_backend(backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
-  if (!o.quiet)
-    for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
-  if (!o.quiet && !choice.reason.empty())
-    std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
+  for (const auto& n : job.notes) log_note(n);
+  if (!choice.reason.empty()) log_info("backend " + choice.backend->name() + " (" + choice.reason + ")");
   choice.backend->load_scene(job.prepared);
   // The image is written band by band as tiles finish (memory grows with the tile, not the
   // frame) into a temporary that only becomes o.output once everything below has worked.
   ImageWriter image(o.output, s.width, s.height, o.aov);
-  Progress progress("rendering", !o.quiet);
+  Progress progress("rendering", log_enabled(LogLevel::info));
   RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); },
                                      [&](std::size_t, std::span<const glm::vec3> radiance,
                                          std::span<const gpu::AovItem> aov) {
@@ -144,7 +161,7 @@ void run(const RenderOptions& o) {
                                        image.write(shown, aov);
                                      });
   progress.finish();
-  if (o.backend.validation && validation_messages() > 0)
+  if (backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
   std::unique_ptr<TempFile> stats;
@@ -156,7 +173,9 @@ void run(const RenderOptions& o) {
   image.finish();
   if (stats) stats->commit();
   const FrameStats& st = result.stats;
-  if (!o.quiet)
+  for (const auto& pt : st.passes)
+    log_debug("pass " + pt.pass + ": " + std::to_string(pt.ms) + " ms, " + std::to_string(pt.items) + " items");
+  if (log_enabled(LogLevel::info))
     std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
                 st.backend.c_str(), st.device.c_str(), s.width, s.height, s.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
@@ -168,15 +187,18 @@ void run(const RenderOptions& o) {
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a glTF 2.0 scene (or a built-in one) to PNG or EXR");
-  cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str();
-  cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")->capture_default_str();
+  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")
+                     ->capture_default_str());
+  complete_files(cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")
+                     ->capture_default_str());
   cmd->add_option("--width", o->settings.width, "Image width in pixels")->capture_default_str();
   cmd->add_option("--height", o->settings.height, "Image height in pixels")->capture_default_str();
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all; at most 4096)")->capture_default_str();
-  cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, kThreadsHelp)->capture_default_str();
+  complete_choices(cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str(),
+                   {"auto", "cpu", "vulkan"});
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
   cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
@@ -184,31 +206,37 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
   cmd->add_option("--seed", o->settings.seed, "Seed of the per-pixel sample sequence")->capture_default_str();
-  cmd->add_option("--intersect", o->intersect, "watertight or mt-epsilon (the paper's method)")->capture_default_str();
-  cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str();
-  cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON");
-  cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(',');
+  complete_choices(
+      cmd->add_option("--intersect", o->intersect, "watertight or mt-epsilon (the paper's method)")->capture_default_str(),
+      {"watertight", "mt-epsilon"});
+  complete_choices(cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str(), {"auto", "bvh", "list"});
+  complete_files(cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON"));
+  complete_choices(cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(','),
+                   {"depth", "normal", "albedo", "primid"});
   cmd->add_option("--ambient", o->ambient,
                   "Ambient light of the paper's model: a grey level, R,G,B, or env (the environment's mean)");
   cmd->add_option("--background", o->background, "Radiance seen where rays miss: R,G,B or a grey level (default 0)");
-  cmd->add_option("--environment", o->settings.environment,
-                  "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss");
+  complete_files(cmd->add_option("--environment", o->settings.environment,
+                                 "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss"));
   cmd->add_option("--environment-rotation", o->settings.environment_rotation, "Environment rotation about +Y, degrees")
       ->capture_default_str();
   cmd->add_option("--environment-scale", o->settings.environment_scale, "Environment radiance multiplier")
       ->capture_default_str();
   cmd->add_option("--exposure", o->exposure, "Exposure in stops (EV) for PNG output; EXR stays linear")
       ->capture_default_str();
-  cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
-      ->capture_default_str();
+  complete_choices(
+      cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
+          ->capture_default_str(),
+      {"clamp", "pbr-neutral", "agx"});
   cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures: materials keep their factors");
   cmd->add_option("--scene", o->scene_index, "Scene of a multi-scene glTF file (-1: its default scene)")
       ->capture_default_str();
-  cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
-      ->expected(0, 1)
-      ->default_str("text")
-      ->check(CLI::IsMember({"text", "dot", ""}));
-  cmd->add_flag("-q,--quiet", o->quiet, "No progress, notes or summary");
+  complete_choices(cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
+                       ->expected(0, 1)
+                       ->default_str("text")
+                       ->check(CLI::IsMember({"text", "dot", ""})),
+                   {"text", "dot"});
+  add_log_options(*cmd);
   cmd->add_flag("--allow-external-uris", o->allow_external_uris,
                 "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
   cmd->callback([o] { run(*o); });
