@@ -67,6 +67,8 @@ struct ImageWriter::State {
   std::uint32_t band_rows = 1;
   std::vector<float> band_f;          // EXR: band_rows x width x channels
   std::vector<unsigned char> band_u;  // PNG
+  OIIO::ImageSpec spec;               // opened on the first pixels, so metadata can come first
+  bool opened = false;
   std::uint64_t next = 0;             // pixels received
   std::uint32_t band_y = 0;           // first row of the band being filled
   bool finished = false;
@@ -113,6 +115,12 @@ struct ImageWriter::State {
     if (primid) p[k++] = a->primid == gpu::RAIO_NO_HIT ? -1.0f : float(a->primid);
   }
 
+  void open() {
+    if (opened) return;
+    opened = true;
+    if (!out->open(temp->path().string(), spec)) fail_oiio("cannot open the image for writing");
+  }
+
   void flush_rows(std::uint32_t rows) {
     const void* data = fmt == ImageFormat::png ? static_cast<const void*>(band_u.data()) : band_f.data();
     const OIIO::TypeDesc type = fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT;
@@ -143,8 +151,9 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
   if (s.depth) names.push_back("Z");
   if (s.primid) names.push_back("primid");
   s.channels = int(names.size());
-  OIIO::ImageSpec spec(int(width), int(height), s.channels,
-                       s.fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  s.spec = OIIO::ImageSpec(int(width), int(height), s.channels,
+                           s.fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  OIIO::ImageSpec& spec = s.spec;
   if (s.fmt == ImageFormat::png) {
     spec.attribute("oiio:ColorSpace", "sRGB");
   } else {
@@ -173,7 +182,24 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
     // A writer without IOProxy support opens the temporary itself; it is ours already.
     ::close(s.temp->release_fd());
   }
-  if (!s.out->open(s.temp->path().string(), spec)) s.fail_oiio("cannot open the image for writing");
+}
+
+void ImageWriter::set_attribute(const std::string& name, const std::string& value) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  s_->spec.attribute(name, value);
+}
+void ImageWriter::set_attribute(const std::string& name, float value) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  s_->spec.attribute(name, value);
+}
+void ImageWriter::set_attribute(const std::string& name, int value) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  s_->spec.attribute(name, value);
+}
+void ImageWriter::set_attribute(const std::string& name, const glm::mat4& m) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  // glm is column-major: its 16 floats in memory are Imath's row-vector matrix (p * M).
+  s_->spec.attribute(name, OIIO::TypeMatrix44, &m[0][0]);
 }
 
 ImageWriter::~ImageWriter() = default;
@@ -186,6 +212,7 @@ void ImageWriter::write(std::span<const glm::vec3> radiance, std::span<const gpu
   const std::uint64_t total = std::uint64_t(s.width) * s.height;
   if (s.next + radiance.size() > total) throw Error(s.where, "more pixels than the image holds");
   const std::size_t band_pixels = std::size_t(s.band_rows) * s.width;
+  s.open();
   for (std::size_t i = 0; i < radiance.size(); ++i) {
     const std::size_t at = std::size_t(s.next - std::uint64_t(s.band_y) * s.width);
     s.put(at, radiance[i], s.aov ? &aov[i] : nullptr);
@@ -202,6 +229,7 @@ void ImageWriter::finish() {
   if (s.next != std::uint64_t(s.width) * s.height)
     throw Error(s.where, "the image is incomplete (" + std::to_string(s.next) + " of " +
                              std::to_string(std::uint64_t(s.width) * s.height) + " pixels)");
+  s.open();
   const bool ok = s.out->close();
   const std::string err = ok ? std::string() : s.out->geterror();
   s.out.reset();

@@ -38,6 +38,11 @@ class ImageWriter {
   ImageWriter(const ImageWriter&) = delete;
   ImageWriter& operator=(const ImageWriter&) = delete;
 
+  // Metadata of the file (EXR header attributes, PNG text), before the first write().
+  void set_attribute(const std::string& name, const std::string& value);
+  void set_attribute(const std::string& name, float value);
+  void set_attribute(const std::string& name, int value);
+  void set_attribute(const std::string& name, const glm::mat4& m);  // EXR m44f
   // The next radiance.size() pixels; aov holds as many, or is empty when no AOV was asked for.
   void write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov);
   void finish();

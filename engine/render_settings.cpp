@@ -31,6 +31,7 @@ void validate(const RenderSettings& s) {
     throw UsageError("--ambient", "'env' needs --environment FILE");
   if (s.camera < -1)
     throw UsageError("--camera", std::to_string(s.camera) + " is not a camera index (-1: the first, or auto-framed)");
+  validate(s.view);
   if (s.depth > kMaxDepth)
     throw UsageError("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
 }

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include "camera_override.h"
 #include "frame_plan.h"
 #include "prepared_scene.h"
 
@@ -18,6 +19,7 @@ struct RenderSettings {
   std::uint32_t depth = 4;  // mirror bounces after the camera ray
   std::uint32_t seed = 0;
   int camera = -1;  // index into Scene::cameras; -1: the first, or auto-framing if none
+  CameraOverride view;  // --look-at, --fov over that camera
   IntersectMethod method = IntersectMethod::watertight;
   Accel accel = Accel::auto_select;
   FrameKind kind = FrameKind::render;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "camera_setup.h"
@@ -30,8 +31,9 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
     desc = scene.cameras.front();
   } else {
     desc = auto_frame(scene.bounds);
-    job.notes.push_back("no camera in the scene: framed its bounds automatically");
+    if (!settings.view.look_at) job.notes.push_back("no camera in the scene: framed its bounds automatically");
   }
+  desc = apply_camera_override(desc, settings.view);
   job.camera_name = desc.name;
   job.camera = make_camera(desc, settings.width, settings.height);
   job.prepared = prepare_scene(scene, settings.accel);
@@ -103,7 +105,7 @@ std::uint32_t bounce_of(const std::string& pass) {
 }  // namespace
 
 RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
-                          const TileSink& sink) {
+                          const TileSink& sink, const RenderControl& control) {
   const RenderSettings& s = job.settings;
   const std::size_t pixels = std::size_t(s.width) * s.height;
   std::size_t tile = backend.max_tile_pixels(std::uint32_t(job.prepared.lights.size()));
@@ -111,15 +113,19 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   tile = std::max<std::size_t>(1, std::min(tile, pixels));
   const RenderGraph graph = graph_for(job, tile);
   gpu::FrameParams fp = frame_params(job);
+  // A time limit stops at a sample count nobody knows yet: every prefix must be spread evenly.
+  if (control.time_limit_s > 0.0) fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
 
   RenderResult out;
   out.width = s.width;
   out.height = s.height;
   if (!sink) out.image.assign(pixels, glm::vec3(0.0f));
   if (s.aov && !sink) out.aov.assign(pixels, {});
+  // A stoppable render goes sample pass by sample pass, so it keeps every tile's film.
+  const bool by_pass = control.can_stop();
   std::vector<glm::vec3> mean(sink ? tile : 0);
-  std::vector<glm::vec4> film(tile);
-  std::vector<gpu::AovItem> aov(s.aov ? tile : 0);
+  std::vector<glm::vec4> film(by_pass ? pixels : tile);
+  std::vector<gpu::AovItem> aov(s.aov ? (by_pass ? pixels : tile) : 0);
 
   // Enough calls for a useful progress bar, few enough that per-call overhead stays small.
   const std::size_t tiles = (pixels + tile - 1) / tile;
@@ -130,42 +136,105 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   double sink_ms = 0.0;
   std::size_t done = 0;
   const std::size_t total = tiles * s.spp;
-  for (std::size_t t = 0; t < tiles; ++t) {
-    const std::size_t offset = t * tile;
-    const std::size_t count = std::min(tile, pixels - offset);
-    std::fill(film.begin(), film.end(), glm::vec4(0.0f));
+  auto run = [&](std::size_t offset, std::size_t count, std::uint32_t first, std::uint32_t n, glm::vec4* f,
+                 gpu::AovItem* a) {
     fp.tile_offset = std::uint32_t(offset);
     fp.tile_pixels = std::uint32_t(count);
-    for (std::uint32_t s0 = 0; s0 < s.spp; s0 += chunk) {
-      const std::uint32_t n = std::min(chunk, s.spp - s0);
-      fp.sample_index = s0;
-      std::vector<PassTime> times;
-      backend.render_tile(graph, fp, n, job.camera, {film.data(), s.aov ? aov.data() : nullptr}, times);
-      for (auto& pt : times) {
-        auto [it, fresh] = per_pass.try_emplace(pt.pass, pt);
-        if (fresh) {
-          pass_order.push_back(pt.pass);
-        } else {
-          it->second.ms += pt.ms;
-          it->second.items += pt.items;
-          it->second.bytes += pt.bytes;
-        }
+    fp.sample_index = first;
+    std::vector<PassTime> times;
+    backend.render_tile(graph, fp, n, job.camera, {f, s.aov ? a : nullptr}, times);
+    for (auto& pt : times) {
+      auto [it, fresh] = per_pass.try_emplace(pt.pass, pt);
+      if (fresh) {
+        pass_order.push_back(pt.pass);
+      } else {
+        it->second.ms += pt.ms;
+        it->second.items += pt.items;
+        it->second.bytes += pt.bytes;
       }
-      done += n;
-      if (progress) progress(double(done) / double(total));
     }
-    const float inv = 1.0f / float(s.spp);
+    done += n;
+    if (progress) progress(double(done) / double(total));
+  };
+  // A finished tile's mean over `samples` to the sink or the result.
+  auto emit = [&](std::size_t offset, std::size_t count, const glm::vec4* f, const gpu::AovItem* a,
+                  std::uint32_t samples) {
+    const float inv = 1.0f / float(samples);
     if (sink) {
-      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(film[i]) * inv;
+      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(f[i]) * inv;
       const auto w0 = std::chrono::steady_clock::now();
-      sink(offset, {mean.data(), count}, {aov.data(), s.aov ? count : 0});
+      sink(offset, {mean.data(), count}, {a, s.aov ? count : 0});
       // The frame time is the render's: what the sink spends (writing the image) is not in it.
       sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
-      continue;
+      return;
     }
-    for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(film[i]) * inv;
-    if (s.aov) std::copy(aov.begin(), aov.begin() + std::ptrdiff_t(count), out.aov.begin() + std::ptrdiff_t(offset));
+    for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(f[i]) * inv;
+    if (s.aov) std::copy(a, a + count, out.aov.begin() + std::ptrdiff_t(offset));
+  };
+
+  std::uint32_t reached = s.spp;
+  if (!by_pass) {
+    for (std::size_t t = 0; t < tiles; ++t) {
+      const std::size_t offset = t * tile;
+      const std::size_t count = std::min(tile, pixels - offset);
+      std::fill(film.begin(), film.end(), glm::vec4(0.0f));
+      for (std::uint32_t s0 = 0; s0 < s.spp; s0 += chunk)
+        run(offset, count, s0, std::min(chunk, s.spp - s0), film.data(), aov.data());
+      emit(offset, count, film.data(), aov.data(), s.spp);
+    }
+  } else {
+    reached = 0;
+    auto t_call = t0;
+    std::uint32_t n_call = 1;
+    while (reached < s.spp) {
+      std::uint32_t n = std::min(chunk, s.spp - reached);
+      if (reached > 0) {
+        if (control.stop && control.stop->load(std::memory_order_relaxed)) {
+          out.stats.stopped = "interrupted";
+          break;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        const double elapsed = std::chrono::duration<double>(now - t0).count();
+        // The latest call's passes: the first pass also pays one-off costs (Vulkan pipelines).
+        const double per_pass = std::chrono::duration<double>(now - t_call).count() / n_call;
+        // Calls of about 0.1 s: a stop request waits for little more than one pass.
+        n = std::min<std::uint32_t>(n, std::uint32_t(std::clamp(std::floor(0.1 / std::max(per_pass, 1e-9)), 1.0, 1e9)));
+        if (control.time_limit_s > 0.0) {
+          const double fit = std::floor((control.time_limit_s - elapsed) / std::max(per_pass, 1e-9));
+          if (fit < 1.0) {
+            out.stats.stopped = "time limit";
+            break;
+          }
+          n = std::min<std::uint32_t>(n, std::uint32_t(std::min(fit, 1e9)));
+        }
+      } else {
+        n = 1;  // the first pass measures how long one takes
+      }
+      t_call = std::chrono::steady_clock::now();
+      n_call = n;
+      for (std::size_t t = 0; t < tiles; ++t) {
+        const std::size_t offset = t * tile;
+        run(offset, std::min(tile, pixels - offset), reached, n, film.data() + offset, aov.data() + (s.aov ? offset : 0));
+      }
+      reached += n;
+    }
+    out.stats.spp = reached;
+    if (control.sampled) {
+      FrameStats so_far;
+      so_far.backend = backend.name();
+      so_far.device = backend.device();
+      so_far.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      so_far.spp = reached;
+      so_far.stopped = out.stats.stopped;
+      so_far.tiles = tiles;
+      control.sampled(so_far);
+    }
+    for (std::size_t t = 0; t < tiles; ++t) {
+      const std::size_t offset = t * tile;
+      emit(offset, std::min(tile, pixels - offset), film.data() + offset, aov.data() + (s.aov ? offset : 0), reached);
+    }
   }
+  out.stats.spp = reached;
   const auto t1 = std::chrono::steady_clock::now();
 
   FrameStats& st = out.stats;

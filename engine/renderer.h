@@ -12,6 +12,7 @@
 
 #include "backend.h"
 #include "prepared_scene.h"
+#include "render_control.h"
 #include "render_settings.h"
 #include "scene.h"
 
@@ -34,6 +35,8 @@ struct FrameStats {
   std::uint64_t shadow_rays = 0;
   std::uint64_t reflection_rays = 0;
   std::size_t tiles = 0;
+  std::uint32_t spp = 0;  // samples per pixel reached (settings.spp unless stopped early)
+  std::string stopped;    // why it stopped early: "time limit", "interrupted"; "" when it did not
   double mrays_per_s() const;
 };
 
@@ -66,9 +69,13 @@ using TileSink = std::function<void(std::size_t first_pixel, std::span<const glm
                                     std::span<const gpu::AovItem> aov)>;
 
 // progress(fraction done) is called after each tile and sample chunk; may be empty.
-// The backend must already hold job.prepared (Backend::load_scene).
+// The backend must already hold job.prepared (Backend::load_scene). A control that can stop
+// the render makes it go sample pass by sample pass over every tile (a frame of more than one
+// tile then keeps the whole frame's film, 16 bytes a pixel, in memory); the sink still gets
+// each tile once, at the end, averaged over the samples reached.
 RenderResult render_frame(const RenderJob& job, Backend& backend,
-                          const std::function<void(double)>& progress = {}, const TileSink& sink = {});
+                          const std::function<void(double)>& progress = {}, const TileSink& sink = {},
+                          const RenderControl& control = {});
 
 // The same graph the renderer runs, for --print-graph and the profiler.
 RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels);

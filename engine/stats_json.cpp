@@ -10,6 +10,8 @@ nlohmann::json stats_json(const RenderJob& job, const RenderResult& r) {
   j["width"] = r.width;
   j["height"] = r.height;
   j["spp"] = job.settings.spp;
+  j["spp_reached"] = s.spp;
+  j["stopped"] = s.stopped;  // "", "time limit" or "interrupted"
   j["frame_ms"] = s.frame_ms;
   j["mrays_per_s"] = s.mrays_per_s();
   j["tiles"] = s.tiles;

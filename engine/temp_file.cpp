@@ -83,6 +83,8 @@ std::string errno_text(int e) { return std::strerror(e); }
 
 }  // namespace
 
+void install_temp_file_signal_handlers() { install_handlers_once(); }
+
 TempFile::TempFile(const fs::path& target, const std::string& tag) : target_(target) {
   const std::string where = target.string();
   fs::path dir = target.parent_path();

@@ -47,4 +47,9 @@ class TempFile {
 // catches read-only mounts, /proc and root-ignores-permissions cases alike.
 void probe_folder(const std::filesystem::path& target);
 
+// Installs the handlers that remove temporaries on SIGINT, SIGTERM and SIGHUP now (the first
+// TempFile does it otherwise). A handler installed after this one and chaining to it (the
+// apps' stop-on-Ctrl-C) runs first, so the temporaries outlive a graceful stop.
+void install_temp_file_signal_handlers();
+
 }  // namespace raio

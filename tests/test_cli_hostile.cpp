@@ -100,7 +100,9 @@ TEST(CliHostile, ProfileOutputsDoNotFollowPlantedLinks) {
 }
 
 // Item 6: SIGINT during the write left an 88 MB temporary behind. The image is now written
-// while it renders, so the temporary exists from the first tile on.
+// while it renders, so the temporary exists from the first tile on. Since issue 13 the first
+// SIGINT or SIGTERM stops the render gracefully (tests/test_cli_interrupt.cpp); the second
+// ends it at once, as SIGHUP does, and then nothing may be left.
 TEST(CliHostile, SignalsDuringTheWriteRemoveTheTemporary) {
   const auto dir = raio::test::temp_dir("cli-signal");
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
@@ -122,6 +124,12 @@ TEST(CliHostile, SignalsDuringTheWriteRemoveTheTemporary) {
     EXPECT_TRUE(seen) << "no temporary image appeared";
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // well into the render
     ::kill(pid, sig);
+    if (sig != SIGHUP) {
+      // Delivered before the second is sent (one pending signal would absorb another), and
+      // long before the megapixel pass in flight ends.
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      ::kill(pid, sig);
+    }
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;

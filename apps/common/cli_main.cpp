@@ -135,6 +135,9 @@ int run_cli(CLI::App& app, int argc, char** argv) {
     return fail(kExitUsage, std::string(e.what()) + "; see " + at.label + " --help");
   } catch (const CLI::ParseError& e) {
     return fail(kExitUsage, std::string(e.what()) + "; see " + at.label + " --help");
+  } catch (const ExitStatus& e) {
+    std::fprintf(stderr, "%s: %s\n", log_program().c_str(), one_line(e.what()).c_str());
+    return e.code();
   } catch (const UsageError& e) {
     return fail(kExitUsage, e.what());
   } catch (const Error& e) {

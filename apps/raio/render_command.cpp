@@ -1,5 +1,6 @@
 #include "render_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,16 +11,19 @@
 #include <span>
 
 #include "backend_choice.h"
+#include "cli_main.h"
 #include "completion.h"
 #include "engine/display_transform.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
+#include "engine/render_metadata.h"
 #include "engine/renderer.h"
 #include "engine/stats_json.h"
 #include "engine/temp_file.h"
 #include "log.h"
 #include "progress.h"
 #include "scene_source.h"
+#include "stop_signal.h"
 #include "suggest.h"
 #include "thread_count.h"
 
@@ -43,6 +47,10 @@ struct RenderOptions {
   float exposure = 0.0f;
   int scene_index = -1;
   bool no_textures = false;
+  std::string look_at;      // EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ]
+  float fov = 0.0f;         // degrees, vertical; 0: the camera's
+  double time_limit = 0.0;  // seconds; 0: none
+  bool height_set = false;  // else it follows --width and the camera's aspect
 };
 
 // "v" or "r,g,b": finite numbers, for colour options.
@@ -110,6 +118,10 @@ void run(const RenderOptions& o) {
   if (!std::isfinite(o.exposure) || std::abs(o.exposure) > 64.0f)
     throw UsageError("--exposure", "must be a finite number of stops in [-64, 64]");
   display.exposure = o.exposure;
+  if (!o.look_at.empty()) s.view = parse_look_at(o.look_at);
+  s.view.fov_deg = o.fov;
+  if (!std::isfinite(o.time_limit) || o.time_limit < 0.0 || o.time_limit > 1e9)
+    throw UsageError("--time-limit", "must be a number of seconds >= 0 (0: none)");
   validate(s);
   BackendRequest backend = o.backend;
   backend.threads = thread_count(o.backend.threads);
@@ -128,6 +140,10 @@ void run(const RenderOptions& o) {
                 std::to_string(scene.dropped_nonfinite) + " non-finite triangles");
   log_debug(scene.source + ": loaded in " + ms_since(t_load) + ", " + std::to_string(scene.triangles.size()) +
             " triangles, " + std::to_string(scene.cameras.size()) + " camera(s)");
+  if (!o.height_set) {
+    s.height = height_for_width(scene, s.camera, s.width);
+    validate(s);
+  }
   const auto t_job = std::chrono::steady_clock::now();
   RenderJob job = make_render_job(scene, s);
   log_debug("prepared in " + ms_since(t_job) + ": " + (job.prepared.uses_bvh ? "bvh" : "list") + ", " +
@@ -148,18 +164,34 @@ void run(const RenderOptions& o) {
   // frame) into a temporary that only becomes o.output once everything below has worked.
   ImageWriter image(o.output, s.width, s.height, o.aov);
   Progress progress("rendering", log_enabled(LogLevel::info));
-  RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); },
-                                     [&](std::size_t, std::span<const glm::vec3> radiance,
-                                         std::span<const gpu::AovItem> aov) {
-                                       // Exposure and tone mapping for 8-bit output; EXR stays linear.
-                                       if (format != ImageFormat::png || display.identity()) {
-                                         image.write(radiance, aov);
-                                         return;
-                                       }
-                                       std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
-                                       apply_display_transform(shown, display);
-                                       image.write(shown, aov);
-                                     });
+  RenderControl control;
+  const auto t_render = std::chrono::steady_clock::now();
+  control.time_limit_s = o.time_limit;
+  control.stop = &stop_on_signals();
+  log_debug("rendering: Ctrl-C stops after the sample pass in flight, a second one at once");
+  control.sampled = [&](const FrameStats& sampled) {
+    progress.finish();
+    set_render_metadata(image, job, sampled);
+  };
+  RenderResult result = render_frame(
+      job, *choice.backend,
+      [&](double f) {
+        // A time limit usually ends the render first: show whichever end is nearer.
+        if (o.time_limit > 0.0)
+          f = std::max(f, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() / o.time_limit);
+        progress.update(std::min(f, 0.999));
+      },
+      [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+        // Exposure and tone mapping for 8-bit output; EXR stays linear.
+        if (format != ImageFormat::png || display.identity()) {
+          image.write(radiance, aov);
+          return;
+        }
+        std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
+        apply_display_transform(shown, display);
+        image.write(shown, aov);
+      },
+      control);
   progress.finish();
   if (backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
@@ -177,9 +209,15 @@ void run(const RenderOptions& o) {
     log_debug("pass " + pt.pass + ": " + std::to_string(pt.ms) + " ms, " + std::to_string(pt.items) + " items");
   if (log_enabled(LogLevel::info))
     std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                st.backend.c_str(), st.device.c_str(), s.width, s.height, s.spp, job.triangles,
+                st.backend.c_str(), st.device.c_str(), s.width, s.height, st.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
+  if (st.stopped == "time limit")
+    log_note("--time-limit " + std::to_string(o.time_limit) + " s: stopped after " + std::to_string(st.spp) + " of " +
+             std::to_string(s.spp) + " samples per pixel");
+  if (st.stopped == "interrupted")
+    throw ExitStatus(128 + stop_signal(), "interrupted: wrote " + std::to_string(st.spp) + " of " + std::to_string(s.spp) +
+                                              " samples per pixel to " + o.output);
 }
 
 }  // namespace
@@ -192,7 +230,9 @@ void add_render_command(CLI::App& app) {
   complete_files(cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")
                      ->capture_default_str());
   cmd->add_option("--width", o->settings.width, "Image width in pixels")->capture_default_str();
-  cmd->add_option("--height", o->settings.height, "Image height in pixels")->capture_default_str();
+  auto* height = cmd->add_option("--height", o->settings.height,
+                                 "Image height in pixels (default: --width over the camera's aspect ratio)")
+                     ->capture_default_str();
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
@@ -206,6 +246,12 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
   cmd->add_option("--seed", o->settings.seed, "Seed of the per-pixel sample sequence")->capture_default_str();
+  cmd->add_option("--look-at", o->look_at,
+                  "Camera placement EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ]: eye, target, up (default +Y), over the scene's camera");
+  cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (0 < fov < 180), over the camera's");
+  cmd->add_option("--time-limit", o->time_limit,
+                  "Seconds: stop after the last whole sample pass that fits and write that image (0: none)")
+      ->capture_default_str();
   complete_choices(
       cmd->add_option("--intersect", o->intersect, "watertight or mt-epsilon (the paper's method)")->capture_default_str(),
       {"watertight", "mt-epsilon"});
@@ -239,7 +285,10 @@ void add_render_command(CLI::App& app) {
   add_log_options(*cmd);
   cmd->add_flag("--allow-external-uris", o->allow_external_uris,
                 "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o, height] {
+    o->height_set = height->count() > 0;
+    run(*o);
+  });
 }
 
 }  // namespace raio::app

@@ -23,6 +23,9 @@ RAIO_CONST uint RAIO_FLAG_HIT_FILTER = 64u;      // some triangle is alpha-teste
 RAIO_CONST uint RAIO_FLAG_SKY = 128u;            // rays that miss see a colour or an environment
 RAIO_CONST uint RAIO_FLAG_HAS_COLORS = 256u;     // TriangleColors buffer present
 RAIO_CONST uint RAIO_FLAG_HAS_TANGENTS = 512u;   // TriangleTangents buffer present
+// Samples spread over the pixel for every prefix (a render with a time limit may stop at any
+// count): shared/rng.h's progressive_offset instead of strata of a grid sized for spp.
+RAIO_CONST uint RAIO_FLAG_PROGRESSIVE = 65536u;
 
 // Triangle.flags
 RAIO_CONST uint RAIO_TRI_ALPHA_MASK = 1u;     // alpha below the material's cutoff lets rays through

@@ -39,5 +39,19 @@ RAIO_FN vec2 sample_offset(uint sample_index, uint spp, RAIO_INOUT(uint) state) 
   return vec2((float(sx) + jx) / float(nx), (float(sy) + jy) / float(ny));
 }
 
+// Sub-pixel position of sample `sample_index` when the render may stop after any number of
+// samples: the R2 sequence (Roberts 2018, the plastic number's additive recurrence), whose
+// every prefix is evenly spread, rotated per pixel (Cranley-Patterson) so that each sample is
+// uniform over the pixel and any prefix's mean is unbiased. Fixed point in 32 bits, so the
+// sequence is exact at any index and identical on both backends.
+RAIO_FN vec2 progressive_offset(uint pixel, uint sample_index, uint seed) {
+  uint rotation = pcg_hash(pixel ^ pcg_hash(seed ^ 0x5bd1e995u));
+  uint rx = pcg_hash(rotation);
+  uint ry = pcg_hash(rx);
+  uint x = rx + sample_index * 3242174889u;  // 2^32 / 1.32471795724 (plastic number)
+  uint y = ry + sample_index * 2447445414u;  // 2^32 / 1.32471795724^2
+  return vec2(float(x >> 8u) * (1.0f / 16777216.0f), float(y >> 8u) * (1.0f / 16777216.0f));
+}
+
 RAIO_NAMESPACE_END
 #endif

@@ -20,7 +20,8 @@ RAIO_NAMESPACE_BEGIN
 RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint local) {
   uint pixel = fp.tile_offset + local;
   uint state = rng_seed(pixel, fp.sample_index, fp.seed);
-  vec2 off = sample_offset(fp.sample_index, fp.spp, state);
+  vec2 off = (fp.flags & RAIO_FLAG_PROGRESSIVE) != 0u ? progressive_offset(pixel, fp.sample_index, fp.seed)
+                                                      : sample_offset(fp.sample_index, fp.spp, state);
   uvec2 row_col = exact_divmod(pixel, fp.width);
   vec2 px = vec2(float(row_col.y), float(row_col.x)) + off;
   RayItem r;
