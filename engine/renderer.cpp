@@ -8,6 +8,7 @@
 #include "camera_setup.h"
 #include "error.h"
 #include "sky_setup.h"
+#include "tile_scheduler.h"
 
 namespace raio {
 
@@ -25,7 +26,7 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   if (settings.camera >= 0) {
     if (std::size_t(settings.camera) >= scene.cameras.size())
       throw UsageError("--camera", std::to_string(settings.camera) + " is out of range: " + scene.source + " has " +
-                                  std::to_string(scene.cameras.size()) + " camera(s)");
+                                       std::to_string(scene.cameras.size()) + " camera(s)");
     desc = scene.cameras[std::size_t(settings.camera)];
   } else if (!scene.cameras.empty()) {
     desc = scene.cameras.front();
@@ -75,10 +76,11 @@ gpu::FrameParams frame_params(const RenderJob& job) {
   return fp;
 }
 
-RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels) {
+RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels, std::size_t film_pixels) {
   FramePlanOptions o;
   o.kind = job.settings.kind;
   o.tile_pixels = tile_pixels;
+  o.film_pixels = film_pixels;
   o.light_count = std::uint32_t(job.prepared.lights.size());
   o.bounces = job.prepared.has_mirrors ? job.settings.depth : 0u;
   o.aov = job.settings.aov;
@@ -96,171 +98,266 @@ RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels) {
   return build_frame_graph(o);
 }
 
+PixelRect frame_region(const RenderSettings& s) {
+  return s.region.empty() ? PixelRect{0, 0, s.width, s.height} : s.region;
+}
+
+const std::vector<std::string>& stage_names() {
+  static const std::vector<std::string> names = {"fill", "raygen", "intersect", "shade", "occlude"};
+  return names;
+}
+
+std::vector<StageStat> stages_of(const std::vector<PassTime>& passes) {
+  std::vector<StageStat> out;
+  for (const std::string& name : stage_names()) {
+    StageStat st{name};
+    bool any = false;
+    for (const PassTime& p : passes) {
+      if (p.stage != name) continue;
+      any = true;
+      st.ms += p.ms;
+      st.items += p.items;
+      st.bytes += p.bytes;
+    }
+    if (any) out.push_back(st);
+  }
+  return out;
+}
+
 namespace {
+
 std::uint32_t bounce_of(const std::string& pass) {
   auto dot = pass.rfind('.');
   if (dot == std::string::npos) return 0;
   return std::uint32_t(std::stoul(pass.substr(dot + 1)));
 }
+
+void add_passes(std::vector<PassTime>& into, const std::vector<PassTime>& add) {
+  for (const PassTime& p : add) {
+    auto it = std::find_if(into.begin(), into.end(), [&](const PassTime& q) { return q.pass == p.pass; });
+    if (it == into.end()) {
+      into.push_back(p);
+      continue;
+    }
+    it->ms += p.ms;
+    it->items += p.items;
+    it->bytes += p.bytes;
+  }
+}
+
+// Rows of `region` in bands whose films every device can hold.
+std::vector<PixelRect> bands_of(const PixelRect& region, std::size_t max_pixels) {
+  if (region.pixels() <= max_pixels) return {region};
+  const std::size_t rows = max_pixels / region.w;
+  if (rows == 0)
+    throw Error("render", "a row of " + std::to_string(region.w) + " pixels is more than a device's film holds (" +
+                              std::to_string(max_pixels) + " pixels)");
+  std::vector<PixelRect> out;
+  for (std::uint32_t y = region.y; y < region.y + region.h; y += std::uint32_t(rows))
+    out.push_back({region.x, y, region.w, std::min<std::uint32_t>(std::uint32_t(rows), region.y + region.h - y)});
+  return out;
+}
+
 }  // namespace
+
+FrameStats frame_stats(const std::vector<RenderRun>& runs, std::size_t region_pixels) {
+  FrameStats st;
+  if (runs.empty()) return st;
+  const std::size_t n = runs.front().devices.size();
+  st.devices.resize(n);
+  for (const RenderRun& run : runs) {
+    st.frame_ms += run.ms;
+    st.tiles += run.tiles;
+    for (std::size_t d = 0; d < n; ++d) {
+      const DeviceRun& r = run.devices[d];
+      DeviceStats& ds = st.devices[d];
+      ds.id = r.id;
+      ds.name = r.name;
+      ds.device = r.device;
+      ds.tiles += r.tiles;
+      ds.pixels += r.pixels;
+      ds.share += region_pixels ? double(r.resolved_pixels) / double(region_pixels) : 0.0;
+      ds.busy_ms += r.busy_ms;
+      ds.idle_ms += r.idle_ms;
+      ds.transfers.to_host += r.transfers.to_host;
+      ds.transfers.to_device += r.transfers.to_device;
+      add_passes(ds.passes, r.passes);
+      ds.log.insert(ds.log.end(), r.log.begin(), r.log.end());
+      ds.failed = ds.failed || r.failed;
+      if (!r.error.empty()) ds.error = r.error;
+    }
+  }
+  for (DeviceStats& ds : st.devices) {
+    ds.stages = stages_of(ds.passes);
+    add_passes(st.passes, ds.passes);
+    st.bytes_host_device += ds.transfers.total();
+    st.backend += (st.backend.empty() ? "" : "+") + ds.name;
+    st.device += (st.device.empty() ? "" : "; ") + ds.device;
+    if (ds.failed)
+      st.warnings.push_back("device " + ds.id + " failed during the frame (" + ds.error +
+                            "); the other devices finished its tiles");
+  }
+  st.stages = stages_of(st.passes);
+  for (const PassTime& p : st.passes) {
+    if (p.stage == "raygen") st.primary_rays += p.items;
+    if (p.stage == "occlude") st.shadow_rays += p.items;
+    if (p.stage == "intersect" && bounce_of(p.pass) > 0) st.reflection_rays += p.items;
+  }
+  return st;
+}
+
+RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const FrameCallbacks& cb) {
+  const RenderSettings& s = job.settings;
+  const PixelRect region = frame_region(s);
+  const std::uint32_t lights = std::uint32_t(job.prepared.lights.size());
+  RenderResult out;
+  out.region = region;
+  out.width = region.w;
+  out.height = region.h;
+  const bool keep = !cb.sink;
+  if (keep) out.image.assign(region.pixels(), glm::vec3(0.0f));
+  if (keep && s.aov) out.aov.assign(region.pixels(), {});
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const RenderControl& control = cb.control;
+  const bool stoppable = control.can_stop();
+  // A sink takes the image band by band, so the host film (and the band handed over) is kept
+  // to a band's size instead of the frame's.
+  std::size_t band_pixels = devices.max_region_pixels(lights);
+  if (!keep)
+    band_pixels = std::min(band_pixels, std::max<std::size_t>(region.w, s.max_tile_pixels ? s.max_tile_pixels : kSinkBandPixels));
+  const std::vector<PixelRect> bands = bands_of(region, band_pixels);
+  std::vector<RenderRun> runs;
+  HostFilm& host = devices.host_film();
+  std::vector<glm::vec3> mean;
+  // A stoppable render with a sink holds the mean image until the samples are done.
+  std::vector<glm::vec3> held(stoppable && !keep ? region.pixels() : 0);
+  std::vector<gpu::AovItem> held_aov(stoppable && !keep && s.aov ? region.pixels() : 0);
+  double sink_ms = 0.0;
+  std::size_t done = 0;
+  std::uint32_t reached = s.spp;  // the samples every band gets (the first band's, when stoppable)
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    const PixelRect& band = bands[b];
+    host.reset(band, s.aov);
+    FrameInput in;
+    in.fp = frame_params(job);
+    // A time limit stops at a sample count nobody knows yet: every prefix must be spread evenly.
+    if (control.time_limit_s > 0.0) in.fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
+    in.camera = job.camera;
+    in.host = &host;
+    in.max_tile_pixels = s.max_tile_pixels;
+    in.graph = [&](std::size_t tile, std::size_t film) { return graph_for(job, tile, film); };
+    devices.begin(in);
+    if (cb.started) cb.started(devices);
+    const double before = double(done), whole = double(region.pixels());
+    auto progress = [&](double f) {
+      if (cb.progress) cb.progress((before + f * double(band.pixels())) / whole);
+    };
+    if (!stoppable) {
+      runs.push_back(devices.render(0, s.spp, progress));
+    } else if (b > 0) {
+      // The frame's last sample pass is in flight until every band has the first band's samples.
+      runs.push_back(devices.render(0, reached, progress));
+    } else {
+      // Pass by pass: each call renders n whole passes over the band; before each, the
+      // latest call's time per pass says how many more fit (calls of about 0.1 s with a time
+      // limit, 0.5 s without: each call resolves the band's film, a stop request waits for
+      // the call in flight) and whether the next one still ends in time. With a time limit the
+      // first call is one pass, to measure; without, up to 4.
+      const double limit = control.time_limit_s * double(band.pixels()) / whole;
+      const double call_s = limit > 0.0 ? 0.1 : 0.5;
+      std::uint32_t first = 0, n = limit > 0.0 ? 1u : std::min<std::uint32_t>(s.spp, 4u);
+      double per_pass = 0.0;
+      while (first < s.spp) {
+        if (first > 0) {
+          if (control.stop && control.stop->load(std::memory_order_relaxed)) {
+            out.stats.stopped = "interrupted";
+            break;
+          }
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          n = std::min<std::uint32_t>(s.spp - first, std::uint32_t(std::clamp(std::floor(call_s / std::max(per_pass, 1e-9)), 1.0, 1e9)));
+          if (limit > 0.0) {
+            const double fit = std::floor((limit - elapsed) / std::max(per_pass, 1e-9));
+            if (fit < 1.0) {
+              out.stats.stopped = "time limit";
+              break;
+            }
+            n = std::min<std::uint32_t>(n, std::uint32_t(std::min(fit, 1e9)));
+          }
+        }
+        const auto c0 = std::chrono::steady_clock::now();
+        const std::uint32_t at = first, count = n;
+        runs.push_back(devices.render(first, n, [&](double f) {
+          // Progress against the time limit when there is one: it usually ends the render.
+          double frac = (at + f * count) / double(s.spp);
+          if (limit > 0.0)
+            frac = std::min(0.999, std::max(frac, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / limit));
+          progress(frac);
+        }));
+        // The latest call's passes: the first also pays one-off costs (Vulkan pipelines).
+        per_pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count() / n;
+        first += n;
+      }
+      reached = first;
+    }
+    done += band.pixels();
+    // The renderer scales by 1/spp as a float multiply (the preview does the same, so its
+    // image after N samples is this one bit for bit).
+    const float inv = 1.0f / float(reached);
+    const std::size_t at = std::size_t(band.y - region.y) * region.w;
+    if (keep || stoppable) {
+      std::vector<glm::vec3>& image = keep ? out.image : held;
+      std::vector<gpu::AovItem>& aov = keep ? out.aov : held_aov;
+      for (std::size_t i = 0; i < band.pixels(); ++i) image[at + i] = glm::vec3(host.sums[i]) * inv;
+      if (s.aov) std::copy(host.aov.begin(), host.aov.end(), aov.begin() + std::ptrdiff_t(at));
+      continue;
+    }
+    mean.resize(band.pixels());
+    for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
+    const auto w0 = std::chrono::steady_clock::now();
+    cb.sink(at, mean, {host.aov.data(), s.aov ? band.pixels() : 0});
+    // The frame time is the render's: what the sink spends (writing the image) is not in it.
+    sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+  }
+  if (stoppable) {
+    const double sampled_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    FrameStats so_far = frame_stats(runs, region.pixels());
+    // Every call resolved its band: shares are of all the pixels the calls delivered.
+    double delivered = 0.0;
+    for (const DeviceStats& d : so_far.devices) delivered += d.share;
+    if (delivered > 0.0)
+      for (DeviceStats& d : so_far.devices) d.share /= delivered;
+    so_far.frame_ms = sampled_ms;
+    so_far.spp = reached;
+    so_far.stopped = out.stats.stopped;
+    if (control.sampled) control.sampled(so_far);
+    if (!keep) {
+      // The held image to the sink in bands of the usual size.
+      const std::size_t rows_pixels = std::max<std::size_t>(1, band_pixels / region.w) * region.w;
+      for (std::size_t at = 0; at < held.size(); at += rows_pixels) {
+        const std::size_t n = std::min(held.size() - at, rows_pixels);
+        cb.sink(at, {held.data() + at, n}, {held_aov.data() + (s.aov ? at : 0), s.aov ? n : 0});
+      }
+    }
+    out.stats = so_far;
+    out.stats.frame_ms = sampled_ms;
+    return out;
+  }
+  out.stats = frame_stats(runs, region.pixels());
+  out.stats.frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - sink_ms;
+  out.stats.spp = s.spp;
+  return out;
+}
 
 RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
                           const TileSink& sink, const RenderControl& control) {
-  const RenderSettings& s = job.settings;
-  const std::size_t pixels = std::size_t(s.width) * s.height;
-  std::size_t tile = backend.max_tile_pixels(std::uint32_t(job.prepared.lights.size()));
-  tile = std::min<std::size_t>(tile, s.max_tile_pixels ? s.max_tile_pixels : (1u << 20));
-  tile = std::max<std::size_t>(1, std::min(tile, pixels));
-  const RenderGraph graph = graph_for(job, tile);
-  gpu::FrameParams fp = frame_params(job);
-  // A time limit stops at a sample count nobody knows yet: every prefix must be spread evenly.
-  if (control.time_limit_s > 0.0) fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
-
-  RenderResult out;
-  out.width = s.width;
-  out.height = s.height;
-  if (!sink) out.image.assign(pixels, glm::vec3(0.0f));
-  if (s.aov && !sink) out.aov.assign(pixels, {});
-  // A stoppable render goes sample pass by sample pass, so it keeps every tile's film.
-  const bool by_pass = control.can_stop();
-  std::vector<glm::vec3> mean(sink ? tile : 0);
-  std::vector<glm::vec4> film(by_pass ? pixels : tile);
-  std::vector<gpu::AovItem> aov(s.aov ? (by_pass ? pixels : tile) : 0);
-
-  // Enough calls for a useful progress bar, few enough that per-call overhead stays small.
-  const std::size_t tiles = (pixels + tile - 1) / tile;
-  const std::uint32_t chunk = std::max<std::uint32_t>(1, std::uint32_t(s.spp * tiles / 64));
-  std::map<std::string, PassTime> per_pass;
-  std::vector<std::string> pass_order;
-  const auto t0 = std::chrono::steady_clock::now();
-  double sink_ms = 0.0;
-  std::size_t done = 0;
-  const std::size_t total = tiles * s.spp;
-  auto run = [&](std::size_t offset, std::size_t count, std::uint32_t first, std::uint32_t n, glm::vec4* f,
-                 gpu::AovItem* a) {
-    fp.tile_offset = std::uint32_t(offset);
-    fp.tile_pixels = std::uint32_t(count);
-    fp.sample_index = first;
-    std::vector<PassTime> times;
-    backend.render_tile(graph, fp, n, job.camera, {f, s.aov ? a : nullptr}, times);
-    for (auto& pt : times) {
-      auto [it, fresh] = per_pass.try_emplace(pt.pass, pt);
-      if (fresh) {
-        pass_order.push_back(pt.pass);
-      } else {
-        it->second.ms += pt.ms;
-        it->second.items += pt.items;
-        it->second.bytes += pt.bytes;
-      }
-    }
-    done += n;
-    if (progress) progress(double(done) / double(total));
-  };
-  // A finished tile's mean over `samples` to the sink or the result.
-  auto emit = [&](std::size_t offset, std::size_t count, const glm::vec4* f, const gpu::AovItem* a,
-                  std::uint32_t samples) {
-    const float inv = 1.0f / float(samples);
-    if (sink) {
-      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(f[i]) * inv;
-      const auto w0 = std::chrono::steady_clock::now();
-      sink(offset, {mean.data(), count}, {a, s.aov ? count : 0});
-      // The frame time is the render's: what the sink spends (writing the image) is not in it.
-      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
-      return;
-    }
-    for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(f[i]) * inv;
-    if (s.aov) std::copy(a, a + count, out.aov.begin() + std::ptrdiff_t(offset));
-  };
-
-  std::uint32_t reached = s.spp;
-  if (!by_pass) {
-    for (std::size_t t = 0; t < tiles; ++t) {
-      const std::size_t offset = t * tile;
-      const std::size_t count = std::min(tile, pixels - offset);
-      std::fill(film.begin(), film.end(), glm::vec4(0.0f));
-      for (std::uint32_t s0 = 0; s0 < s.spp; s0 += chunk)
-        run(offset, count, s0, std::min(chunk, s.spp - s0), film.data(), aov.data());
-      emit(offset, count, film.data(), aov.data(), s.spp);
-    }
-  } else {
-    reached = 0;
-    auto t_call = t0;
-    std::uint32_t n_call = 1;
-    while (reached < s.spp) {
-      std::uint32_t n = std::min(chunk, s.spp - reached);
-      if (reached > 0) {
-        if (control.stop && control.stop->load(std::memory_order_relaxed)) {
-          out.stats.stopped = "interrupted";
-          break;
-        }
-        const auto now = std::chrono::steady_clock::now();
-        const double elapsed = std::chrono::duration<double>(now - t0).count();
-        // The latest call's passes: the first pass also pays one-off costs (Vulkan pipelines).
-        const double per_pass = std::chrono::duration<double>(now - t_call).count() / n_call;
-        // Calls of about 0.1 s: a stop request waits for little more than one pass.
-        n = std::min<std::uint32_t>(n, std::uint32_t(std::clamp(std::floor(0.1 / std::max(per_pass, 1e-9)), 1.0, 1e9)));
-        if (control.time_limit_s > 0.0) {
-          const double fit = std::floor((control.time_limit_s - elapsed) / std::max(per_pass, 1e-9));
-          if (fit < 1.0) {
-            out.stats.stopped = "time limit";
-            break;
-          }
-          n = std::min<std::uint32_t>(n, std::uint32_t(std::min(fit, 1e9)));
-        }
-      } else {
-        n = 1;  // the first pass measures how long one takes
-      }
-      t_call = std::chrono::steady_clock::now();
-      n_call = n;
-      for (std::size_t t = 0; t < tiles; ++t) {
-        const std::size_t offset = t * tile;
-        run(offset, std::min(tile, pixels - offset), reached, n, film.data() + offset, aov.data() + (s.aov ? offset : 0));
-      }
-      reached += n;
-    }
-    out.stats.spp = reached;
-    if (control.sampled) {
-      FrameStats so_far;
-      so_far.backend = backend.name();
-      so_far.device = backend.device();
-      so_far.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      so_far.spp = reached;
-      so_far.stopped = out.stats.stopped;
-      so_far.tiles = tiles;
-      control.sampled(so_far);
-    }
-    for (std::size_t t = 0; t < tiles; ++t) {
-      const std::size_t offset = t * tile;
-      emit(offset, std::min(tile, pixels - offset), film.data() + offset, aov.data() + (s.aov ? offset : 0), reached);
-    }
-  }
-  out.stats.spp = reached;
-  const auto t1 = std::chrono::steady_clock::now();
-
-  FrameStats& st = out.stats;
-  st.backend = backend.name();
-  st.device = backend.device();
-  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() - sink_ms;
-  st.tiles = tiles;
-  static const char* kStages[] = {"fill", "raygen", "intersect", "shade", "occlude"};
-  for (const char* name : kStages) {
-    StageStat ss{name};
-    bool any = false;
-    for (const auto& p : pass_order) {
-      const PassTime& pt = per_pass[p];
-      if (pt.stage != name) continue;
-      any = true;
-      ss.ms += pt.ms;
-      ss.items += pt.items;
-      ss.bytes += pt.bytes;
-      if (pt.stage == "raygen") st.primary_rays += pt.items;
-      if (pt.stage == "occlude") st.shadow_rays += pt.items;
-      if (pt.stage == "intersect" && bounce_of(pt.pass) > 0) st.reflection_rays += pt.items;
-    }
-    if (any) st.stages.push_back(ss);
-  }
-  for (const auto& p : pass_order) st.passes.push_back(per_pass[p]);
-  return out;
+  TileScheduler one({&backend});
+  FrameCallbacks cb;
+  cb.progress = progress;
+  cb.sink = sink;
+  cb.control = control;
+  return render_frame(job, one, cb);
 }
 
 }  // namespace raio

@@ -189,7 +189,7 @@ TEST(CliConventions, CompletionScriptsAndManPages) {
   EXPECT_EQ(bash_complete(bash, "_raio", "raio ren"), "render\n");
   EXPECT_EQ(bash_complete(bash, "_raio", "raio "), "render info profile completion\n");
   EXPECT_EQ(bash_complete(bash, "_raio", "raio render --sp"), "--spp\n");
-  EXPECT_EQ(bash_complete(bash, "_raio", "raio render --backend "), "auto cpu vulkan\n");
+  EXPECT_EQ(bash_complete(bash, "_raio", "raio render --backend "), "auto cpu vulkan all cpu,vulkan\n");
   EXPECT_EQ(bash_complete(bash, "_raio", "raio render --tonemap a"), "agx\n");
   EXPECT_EQ(bash_complete(bash, "_raio", "raio render --log-level "), "error warning info debug\n");
   EXPECT_EQ(bash_complete(bash, "_raio", "raio render --output /nonexistent-dir/"), "\n");  // files: none there

@@ -38,6 +38,7 @@ std::vector<std::string> listing(const fs::path& dir) {
 // raio with default signal dispositions (a shell's background job would ignore SIGINT), its
 // stdout and stderr in `log`.
 pid_t spawn_raio(const std::vector<std::string>& args, const fs::path& log) {
+  fs::remove(log);  // a previous run's log would say the render had started
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   ::signal(SIGINT, SIG_DFL);
@@ -116,11 +117,11 @@ TEST(CliInterrupt, FirstSignalWritesTheSamplesReached) {
     const auto dir = raio::test::temp_dir("interrupt-" + std::to_string(sig));
     std::vector<std::string> args = kLong;
     args.insert(args.end(), {"-o", (dir / "x.exr").string(), "--stats", (dir / "x.json").string()});
-    const pid_t pid = spawn_raio(args, dir.parent_path() / ("interrupt-" + std::to_string(sig) + ".log"));
-    ASSERT_TRUE(wait_for_render(dir.parent_path() / ("interrupt-" + std::to_string(sig) + ".log")));
+    const pid_t pid = spawn_raio(args, fs::path(dir.string() + ".log"));
+    ASSERT_TRUE(wait_for_render(fs::path(dir.string() + ".log")));
     ::kill(pid, sig);
     const int status = wait_status(pid);
-    const std::string log = read_text(dir.parent_path() / ("interrupt-" + std::to_string(sig) + ".log"));
+    const std::string log = read_text(fs::path(dir.string() + ".log"));
     ASSERT_TRUE(WIFEXITED(status)) << log;
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << log;
     EXPECT_NE(log.find("interrupted: finishing the sample pass in flight"), std::string::npos) << log;
@@ -142,7 +143,7 @@ TEST(CliInterrupt, FirstSignalWritesTheSamplesReached) {
 
 TEST(CliInterrupt, SecondSignalQuitsAtOnceLeavingNothing) {
   const auto dir = raio::test::temp_dir("interrupt-twice");
-  const fs::path log = dir.parent_path() / "interrupt-twice.log";
+  const fs::path log = dir.string() + ".log";
   // Passes of about half a second (a megapixel on one thread), so the second signal lands
   // while the first pass is still in flight.
   const std::vector<std::string> args = {"render", "paper:f9", "--width", "1024", "--height", "1024", "--spp", "4096",
@@ -180,9 +181,11 @@ TEST(CliInterrupt, TimeLimitHonouredWithinOneSamplePass) {
     ASSERT_GT(m.spp, 1) << r.out;
     EXPECT_LT(m.spp, 1048576);
     EXPECT_NE(r.out.find("stopped after " + std::to_string(m.spp) + " of 1048576"), std::string::npos) << r.out;
+    // Within one sample pass of the limit, give or take 0.5 s: the machine running the tests
+    // is shared (a call of 0.1 s was seen to take 1.4 s at a load average of 11 on 2 cores).
     const double pass = m.seconds / m.spp;
-    EXPECT_LE(m.seconds, limit + pass + 0.1) << backend << ": " << m.spp << " passes of " << pass * 1e3 << " ms";
-    EXPECT_GE(m.seconds, limit - 2.0 * pass - 0.1) << backend << ": " << m.spp << " passes of " << pass * 1e3 << " ms";
+    EXPECT_LE(m.seconds, limit + pass + 0.5) << backend << ": " << m.spp << " passes of " << pass * 1e3 << " ms";
+    EXPECT_GE(m.seconds, limit - 2.0 * pass - 0.5) << backend << ": " << m.spp << " passes of " << pass * 1e3 << " ms";
     EXPECT_LT(wall, 30.0);
   }
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"cpu.exr", "vulkan.exr"}));

@@ -34,21 +34,25 @@ void expect_same(const RenderResult& a, const RenderResult& b) {
   EXPECT_EQ(std::memcmp(a.aov.data(), b.aov.data(), a.aov.size() * sizeof(gpu::AovItem)), 0);
 }
 
-// The first n samples' mean straight from the backend: one tile of the whole image, one call.
+// The first n samples' mean straight from the device: one tile of the whole image, one call.
 std::vector<glm::vec3> direct(const RenderJob& job, Backend& backend, std::uint32_t n, bool progressive) {
-  const std::size_t pixels = std::size_t(job.settings.width) * job.settings.height;
-  const RenderGraph graph = graph_for(job, pixels);
-  gpu::FrameParams fp = frame_params(job);
-  if (progressive) fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
-  fp.tile_offset = 0;
-  fp.tile_pixels = std::uint32_t(pixels);
-  fp.sample_index = 0;
-  std::vector<glm::vec4> film(pixels, glm::vec4(0.0f));
-  std::vector<gpu::AovItem> aov(pixels);
+  const PixelRect region{0, 0, job.settings.width, job.settings.height};
+  const RenderGraph graph = graph_for(job, region.pixels(), region.pixels());
+  HostFilm host;
+  host.reset(region, job.settings.aov);
+  FrameSetup setup;
+  setup.graph = &graph;
+  setup.fp = frame_params(job);
+  if (progressive) setup.fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
+  setup.camera = job.camera;
+  setup.host = &host;
+  backend.begin_frame(setup);
   std::vector<PassTime> times;
-  backend.render_tile(graph, fp, n, job.camera, {film.data(), aov.data()}, times);
-  std::vector<glm::vec3> mean(pixels);
-  for (std::size_t i = 0; i < pixels; ++i) mean[i] = glm::vec3(film[i]) * (1.0f / float(n));
+  const PixelRect tiles[] = {region};
+  backend.render_tiles(tiles, 0, n, times);
+  backend.resolve(tiles);
+  std::vector<glm::vec3> mean(region.pixels());
+  for (std::size_t i = 0; i < mean.size(); ++i) mean[i] = glm::vec3(host.sums[i]) * (1.0f / float(n));
   return mean;
 }
 
@@ -79,8 +83,6 @@ TEST(RenderControl, PassByPassOverTilesEqualsTileByTile) {
   std::vector<double> progress;
   const RenderResult stoppable = render_frame(job, *cpu, [&](double f) { progress.push_back(f); }, {}, control);
   EXPECT_EQ(sampled, 1);
-  EXPECT_EQ(plain.stats.tiles, 5u);
-  EXPECT_EQ(stoppable.stats.tiles, 5u);
   EXPECT_EQ(plain.stats.spp, 6u);
   EXPECT_EQ(stoppable.stats.spp, 6u);
   EXPECT_EQ(stoppable.stats.primary_rays, plain.stats.primary_rays);
@@ -90,19 +92,20 @@ TEST(RenderControl, PassByPassOverTilesEqualsTileByTile) {
   for (std::size_t i = 1; i < progress.size(); ++i) EXPECT_GT(progress[i], progress[i - 1]);
 }
 
-TEST(RenderControl, StopRequestEndsAfterTheFirstWholePass) {
+TEST(RenderControl, StopRequestEndsAfterTheFirstWholeCall) {
   const Scene scene = load_builtin_scene("paper:f9");
   auto cpu = cpu::make_cpu_backend(2);
   const RenderJob job = make_render_job(scene, settings(8, 500));
   cpu->load_scene(job.prepared);
-  const std::atomic<bool> stop{true};  // already asked: the first pass still runs, whole
+  // Already asked: the first call still runs whole (without a time limit it is 4 passes).
+  const std::atomic<bool> stop{true};
   RenderControl control;
   control.stop = &stop;
   std::size_t delivered = 0;
   bool sampled_first = false;
   control.sampled = [&](const FrameStats& st) {
     sampled_first = delivered == 0;
-    EXPECT_EQ(st.spp, 1u);
+    EXPECT_EQ(st.spp, 4u);
     EXPECT_EQ(st.stopped, "interrupted");
   };
   std::vector<glm::vec3> streamed;
@@ -115,12 +118,12 @@ TEST(RenderControl, StopRequestEndsAfterTheFirstWholePass) {
       },
       control);
   EXPECT_TRUE(sampled_first) << "metadata must be known before the first tile is written";
-  EXPECT_EQ(delivered, 5u);
-  EXPECT_EQ(r.stats.spp, 1u);
+  EXPECT_GE(delivered, 5u);  // bands of at most 500 pixels
+  EXPECT_EQ(r.stats.spp, 4u);
   EXPECT_EQ(r.stats.stopped, "interrupted");
-  EXPECT_EQ(r.stats.primary_rays, 61u * 37u);
-  // The mean over the one sample reached (of the 8-spp sequence: its first stratum).
-  expect_same(streamed, direct(job, *cpu, 1, false));
+  EXPECT_EQ(r.stats.primary_rays, 4u * 61u * 37u);
+  // The mean over the samples reached (of the 8-spp sequence: its first strata).
+  expect_same(streamed, direct(job, *cpu, 4, false));
 }
 
 TEST(RenderControl, TimeLimitStopsBetweenPassesAndOnlyWhenTheNextWouldNotFit) {
@@ -144,8 +147,8 @@ TEST(RenderControl, TimeLimitStopsBetweenPassesAndOnlyWhenTheNextWouldNotFit) {
     const double pass_ms = r.stats.frame_ms / r.stats.spp;
     // Honoured within one sample pass (plus the scheduler's noise on a shared machine): it
     // neither ran on nor stopped while another pass would have fitted.
-    EXPECT_LE(r.stats.frame_ms, 300.0 + pass_ms + 50.0) << r.stats.spp << " passes of " << pass_ms << " ms";
-    EXPECT_GE(r.stats.frame_ms, 300.0 - 2.0 * pass_ms - 50.0) << r.stats.spp << " passes of " << pass_ms << " ms";
+    EXPECT_LE(r.stats.frame_ms, 300.0 + pass_ms + 100.0) << r.stats.spp << " passes of " << pass_ms << " ms";
+    EXPECT_GE(r.stats.frame_ms, 300.0 - 2.0 * pass_ms - 100.0) << r.stats.spp << " passes of " << pass_ms << " ms";
     expect_same(r.image, direct(job, *cpu, r.stats.spp, true));
   }
 }

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/error.h"
+
 namespace raio::app {
 
 // The best candidate for `word`, or "" when none is close. Candidates and word are compared
@@ -16,5 +18,18 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
 
 // Optimal-string-alignment distance (Damerau-Levenshtein without repeated edits of a substring).
 std::size_t edit_distance(const std::string& a, const std::string& b);
+
+// parse(text) (an engine parser that throws UsageError for an unknown name), rethrown with
+// the suggestion: "--accel: unknown value 'bhv' (did you mean bvh?); one of auto, bvh, list".
+template <class Parse>
+auto parse_choice(const std::string& text, const char* flag, const std::vector<std::string>& names, Parse parse) {
+  try {
+    return parse(text);
+  } catch (const UsageError&) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw UsageError(flag, "unknown value '" + text + "'" + did_you_mean(text, names) + "; one of " + list);
+  }
+}
 
 }  // namespace raio::app

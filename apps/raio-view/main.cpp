@@ -68,7 +68,7 @@ void run(Args& a) {
 int main(int argc, char** argv) {
   using raio::app::complete_choices;
   using raio::app::complete_files;
-  CLI::App app{"raio-view: interactive progressive preview of a scene (CPU or Vulkan backend)", "raio-view"};
+  CLI::App app{"raio-view: interactive progressive preview of a scene (on the CPU, Vulkan devices, or both)", "raio-view"};
   app.set_version_flag("--version", [] { return raio::app::version_text("raio-view"); },
                        "Print the version, git revision, build, SIMD path and Vulkan loader/driver versions");
   Args a;
@@ -85,9 +85,13 @@ int main(int argc, char** argv) {
   app.add_option("--camera", o.settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
   app.add_option("--seed", o.settings.seed, "Seed of the per-pixel sample sequence")->capture_default_str();
-  complete_choices(app.add_option("--backend", o.backend.backend, "auto, cpu or vulkan (Tab switches)")->capture_default_str(),
-                   {"auto", "cpu", "vulkan"});
-  app.add_option("--threads", o.backend.threads, raio::app::kThreadsHelp)->capture_default_str();
+  complete_choices(app.add_option("--backend", o.backend.backend,
+                                  "Devices, as raio render's: cpu, vulkan, vulkan:N, a comma list, all or auto (Tab "
+                                  "cycles cpu, vulkan, both)")
+                       ->capture_default_str(),
+                   {"auto", "cpu", "vulkan", "all", "cpu,vulkan"});
+  app.add_option("--threads", o.backend.threads, std::string(raio::app::kThreadsHelp) + "; the CPU device's")
+      ->capture_default_str();
   app.add_option("--device", o.backend.device, "Vulkan device index or name (renders and presents on it)");
   app.add_flag("--validation", o.backend.validation, "Enable Vulkan validation; fail on any message");
   auto* frames = app.add_option("--frames", o.frames, "Scripted: render and present N frames, then exit");

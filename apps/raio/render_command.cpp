@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "backend_choice.h"
@@ -40,6 +41,7 @@ struct RenderOptions {
   std::string stats;
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
+  std::string balance = "guided";
   bool allow_external_uris = false;
   std::string ambient;     // grey level, R,G,B or env
   std::string background;  // R,G,B or a grey level
@@ -73,6 +75,17 @@ glm::vec3 parse_color(const std::string& text, const char* flag) {
   return glm::vec3(v[0], v[1], v[2]);
 }
 
+// "cpu 64% (x86-64, ...), vulkan:0 36% (llvmpipe ...)": each device and its share of the frame.
+std::string device_summary(const FrameStats& s) {
+  std::string out;
+  char buf[64];
+  for (const DeviceStats& d : s.devices) {
+    std::snprintf(buf, sizeof buf, " %.0f%%", 100.0 * d.share);
+    out += (out.empty() ? "" : ", ") + d.id + (d.failed ? " failed" : buf) + " (" + d.device + ")";
+  }
+  return out;
+}
+
 std::string ms_since(std::chrono::steady_clock::time_point t0) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -91,22 +104,8 @@ std::string stage_summary(const FrameStats& s) {
 
 void run(const RenderOptions& o) {
   RenderSettings s = o.settings;
-  if (o.intersect == "watertight")
-    s.method = IntersectMethod::watertight;
-  else if (o.intersect == "mt-epsilon")
-    s.method = IntersectMethod::mt_epsilon;
-  else
-    throw UsageError("--intersect", "unknown method '" + o.intersect + "'" +
-                                        did_you_mean(o.intersect, {"watertight", "mt-epsilon"}) + " (watertight, mt-epsilon)");
-  if (o.accel == "auto")
-    s.accel = Accel::auto_select;
-  else if (o.accel == "bvh")
-    s.accel = Accel::bvh;
-  else if (o.accel == "list")
-    s.accel = Accel::list;
-  else
-    throw UsageError("--accel", "unknown acceleration '" + o.accel + "'" + did_you_mean(o.accel, {"auto", "bvh", "list"}) +
-                                    " (auto, bvh, list)");
+  s.method = parse_choice(o.intersect, "--intersect", {"watertight", "mt-epsilon"}, parse_intersect_method);
+  s.accel = parse_choice(o.accel, "--accel", {"auto", "bvh", "list"}, parse_accel);
   s.aov = !o.aov.empty();
   if (o.ambient == "env")
     s.ambient_from_environment = true;
@@ -149,50 +148,65 @@ void run(const RenderOptions& o) {
   log_debug("prepared in " + ms_since(t_job) + ": " + (job.prepared.uses_bvh ? "bvh" : "list") + ", " +
             std::to_string(job.prepared.nodes.size()) + " nodes, " + std::to_string(job.prepared.lights.size()) +
             " light(s), camera '" + job.camera_name + "'");
-  if (!o.print_graph.empty()) {
-    const std::size_t tile = std::min<std::size_t>(std::size_t(s.width) * s.height, 1u << 20);
-    RenderGraph g = graph_for(job, tile);
-    std::cout << (o.print_graph == "dot" ? g.graph.to_graphviz() : g.graph.to_text());
-  }
 
-  BackendChoice choice = choose_backend(backend);
+  const SchedulerOptions scheduling = scheduler_options(o.balance);
+  DeviceSet devices = make_devices(backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
   for (const auto& n : job.notes) log_note(n);
-  if (!choice.reason.empty()) log_info("backend " + choice.backend->name() + " (" + choice.reason + ")");
-  choice.backend->load_scene(job.prepared);
-  // The image is written band by band as tiles finish (memory grows with the tile, not the
-  // frame) into a temporary that only becomes o.output once everything below has worked.
-  ImageWriter image(o.output, s.width, s.height, o.aov);
-  Progress progress("rendering", log_enabled(LogLevel::info));
-  RenderControl control;
-  const auto t_render = std::chrono::steady_clock::now();
-  control.time_limit_s = o.time_limit;
-  control.stop = &stop_on_signals();
-  log_debug("rendering: Ctrl-C stops after the sample pass in flight, a second one at once");
-  control.sampled = [&](const FrameStats& sampled) {
-    progress.finish();
-    set_render_metadata(image, job, sampled);
+  if (!devices.reason.empty()) {
+    std::string names;
+    for (const auto& d : devices.devices) names += (names.empty() ? "" : ",") + d->id();
+    log_info("backend " + names + " (" + devices.reason + ")");
+  }
+  for (const auto& d : devices.devices) d->load_scene(job.prepared);  // once per device
+  TileScheduler scheduler(devices.pointers(), scheduling);
+  // The image is written band by band as the devices finish them (memory grows with a band,
+  // not the frame) into a temporary that only becomes o.output once everything below has worked.
+  // It is opened with the first band: a frame that fails before (every device lost) leaves no
+  // half-begun file for the image library to complain about.
+  const PixelRect region = frame_region(s);
+  std::optional<ImageWriter> writer;
+  auto image = [&]() -> ImageWriter& {
+    if (!writer) writer.emplace(o.output, region.w, region.h, o.aov);
+    return *writer;
   };
-  RenderResult result = render_frame(
-      job, *choice.backend,
-      [&](double f) {
-        // A time limit usually ends the render first: show whichever end is nearer.
-        if (o.time_limit > 0.0)
-          f = std::max(f, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count() / o.time_limit);
-        progress.update(std::min(f, 0.999));
-      },
-      [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
-        // Exposure and tone mapping for 8-bit output; EXR stays linear.
-        if (format != ImageFormat::png || display.identity()) {
-          image.write(radiance, aov);
-          return;
-        }
-        std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
-        apply_display_transform(shown, display);
-        image.write(shown, aov);
-      },
-      control);
+  Progress progress("rendering", log_enabled(LogLevel::info));
+  FrameCallbacks cb;
+  cb.progress = [&](double f) { progress.update(f); };
+  cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+    // Exposure and tone mapping for 8-bit output; EXR stays linear.
+    if (format != ImageFormat::png || display.identity()) {
+      image().write(radiance, aov);
+      return;
+    }
+    std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
+    apply_display_transform(shown, display);
+    image().write(shown, aov);
+  };
+  bool printed = false;
+  cb.started = [&](const TileScheduler& d) {
+    // The graphs the devices run, as they were built for the frame (once, not per band).
+    if (o.print_graph.empty() || printed) return;
+    printed = true;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.failed(i)) continue;
+      if (d.size() > 1) std::cout << "device " << d.device(i).id() << ": ";
+      std::cout << (o.print_graph == "dot" ? d.graph(i).graph.to_graphviz() : d.graph(i).graph.to_text());
+    }
+    std::cout.flush();
+  };
+  // Ctrl-C or a time limit ends the render after a whole sample pass; the metadata (samples
+  // reached, render time) is known before the first band is written.
+  cb.control.time_limit_s = o.time_limit;
+  cb.control.stop = &stop_on_signals();
+  cb.control.sampled = [&](const FrameStats& sampled) {
+    progress.finish();
+    set_render_metadata(image(), job, sampled);
+  };
+  log_debug("rendering: Ctrl-C stops after the sample pass in flight, a second one at once");
+  RenderResult result = render_frame(job, scheduler, cb);
   progress.finish();
+  for (const std::string& w : result.stats.warnings) log_warning(w);
   if (backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
@@ -202,20 +216,20 @@ void run(const RenderOptions& o) {
     const std::string text = stats_json(job, result).dump(2) + "\n";
     stats->write_all(text.data(), text.size());
   }
-  image.finish();
+  image().finish();
   if (stats) stats->commit();
   const FrameStats& st = result.stats;
   for (const auto& pt : st.passes)
     log_debug("pass " + pt.pass + ": " + std::to_string(pt.ms) + " ms, " + std::to_string(pt.items) + " items");
   if (log_enabled(LogLevel::info))
-    std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                st.backend.c_str(), st.device.c_str(), s.width, s.height, st.spp, job.triangles,
+    std::printf("raio: %s %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                device_summary(st).c_str(), result.width, result.height, st.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
   if (st.stopped == "time limit")
     log_note("--time-limit " + std::to_string(o.time_limit) + " s: stopped after " + std::to_string(st.spp) + " of " +
              std::to_string(s.spp) + " samples per pixel");
-  if (st.stopped == "interrupted")
+  if (stop_signal() != 0)
     throw ExitStatus(128 + stop_signal(), "interrupted: wrote " + std::to_string(st.spp) + " of " + std::to_string(s.spp) +
                                               " samples per pixel to " + o.output);
 }
@@ -236,12 +250,20 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, kThreadsHelp)->capture_default_str();
-  complete_choices(cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str(),
-                   {"auto", "cpu", "vulkan"});
+  cmd->add_option("--threads", o->backend.threads,
+                  std::string(kThreadsHelp) + "; the CPU device's (lavapipe's are LP_NUM_THREADS)")
+      ->capture_default_str();
+  complete_choices(cmd->add_option("--backend", o->backend.backend,
+                                   "Devices, a comma list: cpu, vulkan, vulkan:INDEX, vulkan:NAME; or all, or auto (every "
+                                   "hardware GPU, else the CPU)")
+                       ->capture_default_str(),
+                   {"auto", "cpu", "vulkan", "all", "cpu,vulkan"});
+  complete_choices(cmd->add_option("--balance", o->balance, "How tiles are dealt over devices: guided or slabs (see docs/hybrid.md)")
+                       ->capture_default_str(),
+                   {"guided", "slabs"});
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
-  cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
+  cmd->add_option("--device", o->backend.device, "The Vulkan device `vulkan` means: index or name (see raio info)");
   cmd->add_flag("--validation", o->backend.validation, "Enable Vulkan validation; fail on any message");
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
