@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "camera_setup.h"
@@ -24,15 +25,16 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   CameraDesc desc;
   if (settings.camera >= 0) {
     if (std::size_t(settings.camera) >= scene.cameras.size())
-      throw Error("--camera", std::to_string(settings.camera) + " is out of range: " + scene.source + " has " +
-                                  std::to_string(scene.cameras.size()) + " camera(s)");
+      throw UsageError("--camera", std::to_string(settings.camera) + " is out of range: " + scene.source + " has " +
+                                       std::to_string(scene.cameras.size()) + " camera(s)");
     desc = scene.cameras[std::size_t(settings.camera)];
   } else if (!scene.cameras.empty()) {
     desc = scene.cameras.front();
   } else {
     desc = auto_frame(scene.bounds);
-    job.notes.push_back("no camera in the scene: framed its bounds automatically");
+    if (!settings.view.look_at) job.notes.push_back("no camera in the scene: framed its bounds automatically");
   }
+  desc = apply_camera_override(desc, settings.view);
   job.camera_name = desc.name;
   job.camera = make_camera(desc, settings.width, settings.height);
   job.prepared = prepare_scene(scene, settings.accel);
@@ -217,6 +219,8 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   if (keep && s.aov) out.aov.assign(region.pixels(), {});
 
   const auto t0 = std::chrono::steady_clock::now();
+  const RenderControl& control = cb.control;
+  const bool stoppable = control.can_stop();
   // A sink takes the image band by band, so the host film (and the band handed over) is kept
   // to a band's size instead of the frame's.
   std::size_t band_pixels = devices.max_region_pixels(lights);
@@ -225,14 +229,20 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   const std::vector<PixelRect> bands = bands_of(region, band_pixels);
   std::vector<RenderRun> runs;
   HostFilm& host = devices.host_film();
-  const float inv = 1.0f / float(s.spp);
   std::vector<glm::vec3> mean;
+  // A stoppable render with a sink holds the mean image until the samples are done.
+  std::vector<glm::vec3> held(stoppable && !keep ? region.pixels() : 0);
+  std::vector<gpu::AovItem> held_aov(stoppable && !keep && s.aov ? region.pixels() : 0);
   double sink_ms = 0.0;
   std::size_t done = 0;
-  for (const PixelRect& band : bands) {
+  std::uint32_t reached = s.spp;  // the samples every band gets (the first band's, when stoppable)
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    const PixelRect& band = bands[b];
     host.reset(band, s.aov);
     FrameInput in;
     in.fp = frame_params(job);
+    // A time limit stops at a sample count nobody knows yet: every prefix must be spread evenly.
+    if (control.time_limit_s > 0.0) in.fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
     in.camera = job.camera;
     in.host = &host;
     in.max_tile_pixels = s.max_tile_pixels;
@@ -240,16 +250,66 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
     devices.begin(in);
     if (cb.started) cb.started(devices);
     const double before = double(done), whole = double(region.pixels());
-    runs.push_back(devices.render(0, s.spp, [&](double f) {
+    auto progress = [&](double f) {
       if (cb.progress) cb.progress((before + f * double(band.pixels())) / whole);
-    }));
+    };
+    if (!stoppable) {
+      runs.push_back(devices.render(0, s.spp, progress));
+    } else if (b > 0) {
+      // The frame's last sample pass is in flight until every band has the first band's samples.
+      runs.push_back(devices.render(0, reached, progress));
+    } else {
+      // Pass by pass: each call renders n whole passes over the band; before each, the
+      // latest call's time per pass says how many more fit (calls of about 0.1 s with a time
+      // limit, 0.5 s without: each call resolves the band's film, a stop request waits for
+      // the call in flight) and whether the next one still ends in time. With a time limit the
+      // first call is one pass, to measure; without, up to 4.
+      const double limit = control.time_limit_s * double(band.pixels()) / whole;
+      const double call_s = limit > 0.0 ? 0.1 : 0.5;
+      std::uint32_t first = 0, n = limit > 0.0 ? 1u : std::min<std::uint32_t>(s.spp, 4u);
+      double per_pass = 0.0;
+      while (first < s.spp) {
+        if (first > 0) {
+          if (control.stop && control.stop->load(std::memory_order_relaxed)) {
+            out.stats.stopped = "interrupted";
+            break;
+          }
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          n = std::min<std::uint32_t>(s.spp - first, std::uint32_t(std::clamp(std::floor(call_s / std::max(per_pass, 1e-9)), 1.0, 1e9)));
+          if (limit > 0.0) {
+            const double fit = std::floor((limit - elapsed) / std::max(per_pass, 1e-9));
+            if (fit < 1.0) {
+              out.stats.stopped = "time limit";
+              break;
+            }
+            n = std::min<std::uint32_t>(n, std::uint32_t(std::min(fit, 1e9)));
+          }
+        }
+        const auto c0 = std::chrono::steady_clock::now();
+        const std::uint32_t at = first, count = n;
+        runs.push_back(devices.render(first, n, [&](double f) {
+          // Progress against the time limit when there is one: it usually ends the render.
+          double frac = (at + f * count) / double(s.spp);
+          if (limit > 0.0)
+            frac = std::min(0.999, std::max(frac, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / limit));
+          progress(frac);
+        }));
+        // The latest call's passes: the first also pays one-off costs (Vulkan pipelines).
+        per_pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count() / n;
+        first += n;
+      }
+      reached = first;
+    }
     done += band.pixels();
     // The renderer scales by 1/spp as a float multiply (the preview does the same, so its
     // image after N samples is this one bit for bit).
+    const float inv = 1.0f / float(reached);
     const std::size_t at = std::size_t(band.y - region.y) * region.w;
-    if (keep) {
-      for (std::size_t i = 0; i < band.pixels(); ++i) out.image[at + i] = glm::vec3(host.sums[i]) * inv;
-      if (s.aov) std::copy(host.aov.begin(), host.aov.end(), out.aov.begin() + std::ptrdiff_t(at));
+    if (keep || stoppable) {
+      std::vector<glm::vec3>& image = keep ? out.image : held;
+      std::vector<gpu::AovItem>& aov = keep ? out.aov : held_aov;
+      for (std::size_t i = 0; i < band.pixels(); ++i) image[at + i] = glm::vec3(host.sums[i]) * inv;
+      if (s.aov) std::copy(host.aov.begin(), host.aov.end(), aov.begin() + std::ptrdiff_t(at));
       continue;
     }
     mean.resize(band.pixels());
@@ -259,18 +319,44 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
     // The frame time is the render's: what the sink spends (writing the image) is not in it.
     sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
   }
+  if (stoppable) {
+    const double sampled_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    FrameStats so_far = frame_stats(runs, region.pixels());
+    // Every call resolved its band: shares are of all the pixels the calls delivered.
+    double delivered = 0.0;
+    for (const DeviceStats& d : so_far.devices) delivered += d.share;
+    if (delivered > 0.0)
+      for (DeviceStats& d : so_far.devices) d.share /= delivered;
+    so_far.frame_ms = sampled_ms;
+    so_far.spp = reached;
+    so_far.stopped = out.stats.stopped;
+    if (control.sampled) control.sampled(so_far);
+    if (!keep) {
+      // The held image to the sink in bands of the usual size.
+      const std::size_t rows_pixels = std::max<std::size_t>(1, band_pixels / region.w) * region.w;
+      for (std::size_t at = 0; at < held.size(); at += rows_pixels) {
+        const std::size_t n = std::min(held.size() - at, rows_pixels);
+        cb.sink(at, {held.data() + at, n}, {held_aov.data() + (s.aov ? at : 0), s.aov ? n : 0});
+      }
+    }
+    out.stats = so_far;
+    out.stats.frame_ms = sampled_ms;
+    return out;
+  }
   out.stats = frame_stats(runs, region.pixels());
   out.stats.frame_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - sink_ms;
+  out.stats.spp = s.spp;
   return out;
 }
 
 RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
-                          const TileSink& sink) {
+                          const TileSink& sink, const RenderControl& control) {
   TileScheduler one({&backend});
   FrameCallbacks cb;
   cb.progress = progress;
   cb.sink = sink;
+  cb.control = control;
   return render_frame(job, one, cb);
 }
 

@@ -14,6 +14,7 @@
 #include "backend.h"
 #include "pixel_rect.h"
 #include "prepared_scene.h"
+#include "render_control.h"
 #include "render_settings.h"
 #include "scene.h"
 #include "tile_scheduler.h"
@@ -62,6 +63,8 @@ struct FrameStats {
   std::uint64_t bytes_host_device = 0;
   std::vector<DeviceStats> devices;
   std::vector<std::string> warnings;  // a device that failed during the frame, and why
+  std::uint32_t spp = 0;  // samples per pixel reached (settings.spp unless stopped early)
+  std::string stopped;    // why it stopped early: "time limit", "interrupted"; "" when it did not
   double mrays_per_s() const;
 };
 
@@ -102,6 +105,13 @@ struct FrameCallbacks {
   // graphs they run are scheduler.graph(i) (--print-graph).
   std::function<void(const TileScheduler&)> started;
   TileSink sink;  // empty: the image is returned in RenderResult
+  // A time limit or a stop request (render_control.h). A render that can stop goes sample
+  // pass by sample pass over the whole region; with a sink it keeps the region's mean image
+  // (12 bytes a pixel) until the samples are done, so control.sampled comes before the sink.
+  // A region cut into bands (too big for a device's film or for the sink's band) gives the
+  // first band the time limit's share of its pixels and the others the samples it reached
+  // (a stop request after that pass is fixed changes nothing: the pass is still in flight).
+  RenderControl control;
 };
 
 // Renders settings.region (default: the whole image) over every device of the scheduler at
@@ -110,7 +120,8 @@ struct FrameCallbacks {
 RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const FrameCallbacks& callbacks = {});
 // One device.
 RenderResult render_frame(const RenderJob& job, Backend& backend,
-                          const std::function<void(double)>& progress = {}, const TileSink& sink = {});
+                          const std::function<void(double)>& progress = {}, const TileSink& sink = {},
+                          const RenderControl& control = {});
 
 // The graph a device runs for tiles of at most tile_pixels and a film of film_pixels (0: the
 // tile's size), for the scheduler and tests.

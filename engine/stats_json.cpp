@@ -20,6 +20,8 @@ nlohmann::json stats_json(const RenderJob& job, const RenderResult& r) {
   j["height"] = r.height;
   j["region"] = {{"x", r.region.x}, {"y", r.region.y}, {"width", r.region.w}, {"height", r.region.h}};
   j["spp"] = job.settings.spp;
+  j["spp_reached"] = s.spp;
+  j["stopped"] = s.stopped;  // "", "time limit" or "interrupted"
   j["frame_ms"] = s.frame_ms;
   j["mrays_per_s"] = s.mrays_per_s();
   j["tiles"] = s.tiles;

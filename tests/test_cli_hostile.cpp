@@ -99,15 +99,18 @@ TEST(CliHostile, ProfileOutputsDoNotFollowPlantedLinks) {
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"p.json", "p.json.tmp", "victim"}));
 }
 
-// Item 6: SIGINT during the write left an 88 MB temporary behind. The image is now written
-// while it renders, so the temporary exists from the first tile on.
+// Item 6: SIGINT during the write left an 88 MB temporary behind. The temporary exists from
+// the first band written on; a big frame of one sample with every AOV takes seconds to
+// write. Since issue 13 the first SIGINT or SIGTERM stops a render gracefully (and lets the
+// write finish: tests/test_cli_interrupt.cpp); the second ends it at once, as SIGHUP does,
+// and then nothing may be left.
 TEST(CliHostile, SignalsDuringTheWriteRemoveTheTemporary) {
   const auto dir = raio::test::temp_dir("cli-signal");
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     SCOPED_TRACE(sig);
     const std::string out = (dir / "x.exr").string();
-    std::vector<std::string> args = {RAIO_EXE, "render", "paper:f9", "--width", "1024", "--height", "1024",
-                                     "--spp", "256", "--aov", "depth,primid", "--backend", "cpu", "-q", "-o", out};
+    std::vector<std::string> args = {RAIO_EXE, "render", "paper:f9", "--width", "2048", "--height", "1024",
+                                     "--spp", "1", "--aov", "depth,normal,albedo,primid", "--backend", "cpu", "-q", "-o", out};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -120,8 +123,14 @@ TEST(CliHostile, SignalsDuringTheWriteRemoveTheTemporary) {
       if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     EXPECT_TRUE(seen) << "no temporary image appeared";
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // well into the render
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // well into the write
     ::kill(pid, sig);
+    if (sig != SIGHUP) {
+      // Delivered before the second is sent (one pending signal would absorb another), and
+      // long before the write ends.
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      ::kill(pid, sig);
+    }
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;

@@ -1,5 +1,7 @@
 #include "render_command.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,14 +12,21 @@
 #include <span>
 
 #include "backend_choice.h"
+#include "cli_main.h"
+#include "completion.h"
 #include "engine/display_transform.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
+#include "engine/render_metadata.h"
 #include "engine/renderer.h"
 #include "engine/stats_json.h"
 #include "engine/temp_file.h"
+#include "log.h"
 #include "progress.h"
 #include "scene_source.h"
+#include "stop_signal.h"
+#include "suggest.h"
+#include "thread_count.h"
 
 namespace raio::app {
 namespace {
@@ -33,7 +42,6 @@ struct RenderOptions {
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
   std::string balance = "guided";
-  bool quiet = false;
   bool allow_external_uris = false;
   std::string ambient;     // grey level, R,G,B or env
   std::string background;  // R,G,B or a grey level
@@ -41,7 +49,31 @@ struct RenderOptions {
   float exposure = 0.0f;
   int scene_index = -1;
   bool no_textures = false;
+  std::string look_at;      // EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ]
+  float fov = 0.0f;         // degrees, vertical; 0: the camera's
+  double time_limit = 0.0;  // seconds; 0: none
+  bool height_set = false;  // else it follows --width and the camera's aspect
 };
+
+// "v" or "r,g,b": finite numbers, for colour options.
+glm::vec3 parse_color(const std::string& text, const char* flag) {
+  std::vector<float> v;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = text.find(',', at);
+    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    char* end = nullptr;
+    const float f = std::strtof(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f))
+      throw UsageError(flag, "'" + text + "' is not a number or R,G,B");
+    v.push_back(f);
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (v.size() == 1) return glm::vec3(v[0]);
+  if (v.size() != 3) throw UsageError(flag, "'" + text + "' must be one number or three (R,G,B)");
+  return glm::vec3(v[0], v[1], v[2]);
+}
 
 // "cpu 64% (x86-64, ...), vulkan:0 36% (llvmpipe ...)": each device and its share of the frame.
 std::string device_summary(const FrameStats& s) {
@@ -54,24 +86,10 @@ std::string device_summary(const FrameStats& s) {
   return out;
 }
 
-// "v" or "r,g,b": finite numbers, for colour options.
-glm::vec3 parse_color(const std::string& text, const char* flag) {
-  std::vector<float> v;
-  std::size_t at = 0;
-  while (at <= text.size()) {
-    const std::size_t comma = text.find(',', at);
-    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
-    char* end = nullptr;
-    const float f = std::strtof(part.c_str(), &end);
-    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f))
-      throw Error(flag, "'" + text + "' is not a number or R,G,B");
-    v.push_back(f);
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
-  if (v.size() == 1) return glm::vec3(v[0]);
-  if (v.size() != 3) throw Error(flag, "'" + text + "' must be one number or three (R,G,B)");
-  return glm::vec3(v[0], v[1], v[2]);
+std::string ms_since(std::chrono::steady_clock::time_point t0) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  return buf;
 }
 
 std::string stage_summary(const FrameStats& s) {
@@ -86,8 +104,8 @@ std::string stage_summary(const FrameStats& s) {
 
 void run(const RenderOptions& o) {
   RenderSettings s = o.settings;
-  s.method = parse_intersect_method(o.intersect);
-  s.accel = parse_accel(o.accel);
+  s.method = parse_choice(o.intersect, "--intersect", {"watertight", "mt-epsilon"}, parse_intersect_method);
+  s.accel = parse_choice(o.accel, "--accel", {"auto", "bvh", "list"}, parse_accel);
   s.aov = !o.aov.empty();
   if (o.ambient == "env")
     s.ambient_from_environment = true;
@@ -97,10 +115,15 @@ void run(const RenderOptions& o) {
   DisplayTransform display;
   display.tonemap = parse_tonemap(o.tonemap);
   if (!std::isfinite(o.exposure) || std::abs(o.exposure) > 64.0f)
-    throw Error("--exposure", "must be a finite number of stops in [-64, 64]");
+    throw UsageError("--exposure", "must be a finite number of stops in [-64, 64]");
   display.exposure = o.exposure;
+  if (!o.look_at.empty()) s.view = parse_look_at(o.look_at);
+  s.view.fov_deg = o.fov;
+  if (!std::isfinite(o.time_limit) || o.time_limit < 0.0 || o.time_limit > 1e9)
+    throw UsageError("--time-limit", "must be a number of seconds >= 0 (0: none)");
   validate(s);
-  validate_threads(o.backend.threads);
+  BackendRequest backend = o.backend;
+  backend.threads = thread_count(o.backend.threads);
   // Everything that can fail cheaply fails before the render starts.
   const ImageFormat format = check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
@@ -108,23 +131,32 @@ void run(const RenderOptions& o) {
   gltf.allow_external_uris = o.allow_external_uris;
   gltf.scene = o.scene_index;
   gltf.textures = !o.no_textures;
+  const auto t_load = std::chrono::steady_clock::now();
   Scene scene = load_scene_spec(o.scene, gltf);
-  if (!o.quiet)
-    for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
-  if (!o.quiet && (scene.dropped_degenerate || scene.dropped_nonfinite))
-    std::fprintf(stderr, "raio: warning: %s: dropped %zu zero-area and %zu non-finite triangles\n",
-                 scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
+  for (const auto& w : scene.warnings) log_warning(scene.source + ": " + w);
+  if (scene.dropped_degenerate || scene.dropped_nonfinite)
+    log_warning(scene.source + ": dropped " + std::to_string(scene.dropped_degenerate) + " zero-area and " +
+                std::to_string(scene.dropped_nonfinite) + " non-finite triangles");
+  log_debug(scene.source + ": loaded in " + ms_since(t_load) + ", " + std::to_string(scene.triangles.size()) +
+            " triangles, " + std::to_string(scene.cameras.size()) + " camera(s)");
+  if (!o.height_set) {
+    s.height = height_for_width(scene, s.camera, s.width);
+    validate(s);
+  }
+  const auto t_job = std::chrono::steady_clock::now();
   RenderJob job = make_render_job(scene, s);
+  log_debug("prepared in " + ms_since(t_job) + ": " + (job.prepared.uses_bvh ? "bvh" : "list") + ", " +
+            std::to_string(job.prepared.nodes.size()) + " nodes, " + std::to_string(job.prepared.lights.size()) +
+            " light(s), camera '" + job.camera_name + "'");
 
   const SchedulerOptions scheduling = scheduler_options(o.balance);
-  DeviceSet devices = make_devices(o.backend);
+  DeviceSet devices = make_devices(backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
-  if (!o.quiet)
-    for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
-  if (!o.quiet && !devices.reason.empty()) {
+  for (const auto& n : job.notes) log_note(n);
+  if (!devices.reason.empty()) {
     std::string names;
     for (const auto& d : devices.devices) names += (names.empty() ? "" : ",") + d->id();
-    std::fprintf(stderr, "raio: backend %s (%s)\n", names.c_str(), devices.reason.c_str());
+    log_info("backend " + names + " (" + devices.reason + ")");
   }
   for (const auto& d : devices.devices) d->load_scene(job.prepared);  // once per device
   TileScheduler scheduler(devices.pointers(), scheduling);
@@ -138,7 +170,7 @@ void run(const RenderOptions& o) {
     if (!writer) writer.emplace(o.output, region.w, region.h, o.aov);
     return *writer;
   };
-  Progress progress("rendering", !o.quiet);
+  Progress progress("rendering", log_enabled(LogLevel::info));
   FrameCallbacks cb;
   cb.progress = [&](double f) { progress.update(f); };
   cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
@@ -163,10 +195,19 @@ void run(const RenderOptions& o) {
     }
     std::cout.flush();
   };
+  // Ctrl-C or a time limit ends the render after a whole sample pass; the metadata (samples
+  // reached, render time) is known before the first band is written.
+  cb.control.time_limit_s = o.time_limit;
+  cb.control.stop = &stop_on_signals();
+  cb.control.sampled = [&](const FrameStats& sampled) {
+    progress.finish();
+    set_render_metadata(image(), job, sampled);
+  };
+  log_debug("rendering: Ctrl-C stops after the sample pass in flight, a second one at once");
   RenderResult result = render_frame(job, scheduler, cb);
   progress.finish();
-  for (const std::string& w : result.stats.warnings) std::fprintf(stderr, "raio: warning: %s\n", w.c_str());
-  if (o.backend.validation && validation_messages() > 0)
+  for (const std::string& w : result.stats.warnings) log_warning(w);
+  if (backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
   std::unique_ptr<TempFile> stats;
@@ -178,11 +219,19 @@ void run(const RenderOptions& o) {
   image().finish();
   if (stats) stats->commit();
   const FrameStats& st = result.stats;
-  if (!o.quiet)
+  for (const auto& pt : st.passes)
+    log_debug("pass " + pt.pass + ": " + std::to_string(pt.ms) + " ms, " + std::to_string(pt.items) + " items");
+  if (log_enabled(LogLevel::info))
     std::printf("raio: %s %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                device_summary(st).c_str(), result.width, result.height, s.spp, job.triangles,
+                device_summary(st).c_str(), result.width, result.height, st.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
+  if (st.stopped == "time limit")
+    log_note("--time-limit " + std::to_string(o.time_limit) + " s: stopped after " + std::to_string(st.spp) + " of " +
+             std::to_string(s.spp) + " samples per pixel");
+  if (stop_signal() != 0)
+    throw ExitStatus(128 + stop_signal(), "interrupted: wrote " + std::to_string(st.spp) + " of " + std::to_string(s.spp) +
+                                              " samples per pixel to " + o.output);
 }
 
 }  // namespace
@@ -190,21 +239,28 @@ void run(const RenderOptions& o) {
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a glTF 2.0 scene (or a built-in one) to PNG or EXR");
-  cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str();
-  cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")->capture_default_str();
+  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")
+                     ->capture_default_str());
+  complete_files(cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")
+                     ->capture_default_str());
   cmd->add_option("--width", o->settings.width, "Image width in pixels")->capture_default_str();
-  cmd->add_option("--height", o->settings.height, "Image height in pixels")->capture_default_str();
+  auto* height = cmd->add_option("--height", o->settings.height,
+                                 "Image height in pixels (default: --width over the camera's aspect ratio)")
+                     ->capture_default_str();
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "The CPU device's threads (0: all; at most 4096; lavapipe's are LP_NUM_THREADS)")
+  cmd->add_option("--threads", o->backend.threads,
+                  std::string(kThreadsHelp) + "; the CPU device's (lavapipe's are LP_NUM_THREADS)")
       ->capture_default_str();
-  cmd->add_option("--backend", o->backend.backend,
-                  "Devices, a comma list: cpu, vulkan, vulkan:INDEX, vulkan:NAME; or all, or auto (every hardware "
-                  "GPU, else the CPU)")
-      ->capture_default_str();
-  cmd->add_option("--balance", o->balance, "How tiles are dealt over devices: guided or slabs (see docs/hybrid.md)")
-      ->capture_default_str();
+  complete_choices(cmd->add_option("--backend", o->backend.backend,
+                                   "Devices, a comma list: cpu, vulkan, vulkan:INDEX, vulkan:NAME; or all, or auto (every "
+                                   "hardware GPU, else the CPU)")
+                       ->capture_default_str(),
+                   {"auto", "cpu", "vulkan", "all", "cpu,vulkan"});
+  complete_choices(cmd->add_option("--balance", o->balance, "How tiles are dealt over devices: guided or slabs (see docs/hybrid.md)")
+                       ->capture_default_str(),
+                   {"guided", "slabs"});
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
   cmd->add_option("--device", o->backend.device, "The Vulkan device `vulkan` means: index or name (see raio info)");
@@ -212,34 +268,49 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
   cmd->add_option("--seed", o->settings.seed, "Seed of the per-pixel sample sequence")->capture_default_str();
-  cmd->add_option("--intersect", o->intersect, "watertight or mt-epsilon (the paper's method)")->capture_default_str();
-  cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str();
-  cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON");
-  cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(',');
+  cmd->add_option("--look-at", o->look_at,
+                  "Camera placement EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ]: eye, target, up (default +Y), over the scene's camera");
+  cmd->add_option("--fov", o->fov, "Vertical field of view in degrees (0 < fov < 180), over the camera's");
+  cmd->add_option("--time-limit", o->time_limit,
+                  "Seconds: stop after the last whole sample pass that fits and write that image (0: none)")
+      ->capture_default_str();
+  complete_choices(
+      cmd->add_option("--intersect", o->intersect, "watertight or mt-epsilon (the paper's method)")->capture_default_str(),
+      {"watertight", "mt-epsilon"});
+  complete_choices(cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str(), {"auto", "bvh", "list"});
+  complete_files(cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON"));
+  complete_choices(cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(','),
+                   {"depth", "normal", "albedo", "primid"});
   cmd->add_option("--ambient", o->ambient,
                   "Ambient light of the paper's model: a grey level, R,G,B, or env (the environment's mean)");
   cmd->add_option("--background", o->background, "Radiance seen where rays miss: R,G,B or a grey level (default 0)");
-  cmd->add_option("--environment", o->settings.environment,
-                  "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss");
+  complete_files(cmd->add_option("--environment", o->settings.environment,
+                                 "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss"));
   cmd->add_option("--environment-rotation", o->settings.environment_rotation, "Environment rotation about +Y, degrees")
       ->capture_default_str();
   cmd->add_option("--environment-scale", o->settings.environment_scale, "Environment radiance multiplier")
       ->capture_default_str();
   cmd->add_option("--exposure", o->exposure, "Exposure in stops (EV) for PNG output; EXR stays linear")
       ->capture_default_str();
-  cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
-      ->capture_default_str();
+  complete_choices(
+      cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
+          ->capture_default_str(),
+      {"clamp", "pbr-neutral", "agx"});
   cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures: materials keep their factors");
   cmd->add_option("--scene", o->scene_index, "Scene of a multi-scene glTF file (-1: its default scene)")
       ->capture_default_str();
-  cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
-      ->expected(0, 1)
-      ->default_str("text")
-      ->check(CLI::IsMember({"text", "dot", ""}));
-  cmd->add_flag("-q,--quiet", o->quiet, "No progress, notes or summary");
+  complete_choices(cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
+                       ->expected(0, 1)
+                       ->default_str("text")
+                       ->check(CLI::IsMember({"text", "dot", ""})),
+                   {"text", "dot"});
+  add_log_options(*cmd);
   cmd->add_flag("--allow-external-uris", o->allow_external_uris,
                 "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o, height] {
+    o->height_set = height->count() > 0;
+    run(*o);
+  });
 }
 
 }  // namespace raio::app

@@ -30,8 +30,10 @@ RAIO_FN uvec3 tile_pixel(RAIO_IN(FrameParams) fp, uint local) {
 // tiling, region or device gives the same rays.
 RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint local) {
   uvec3 p = tile_pixel(fp, local);
-  uint state = rng_seed(p.y * fp.width + p.x, fp.sample_index, fp.seed);
-  vec2 off = sample_offset(fp.sample_index, fp.spp, state);
+  uint pixel = p.y * fp.width + p.x;
+  uint state = rng_seed(pixel, fp.sample_index, fp.seed);
+  vec2 off = (fp.flags & RAIO_FLAG_PROGRESSIVE) != 0u ? progressive_offset(pixel, fp.sample_index, fp.seed)
+                                                      : sample_offset(fp.sample_index, fp.spp, state);
   vec2 px = vec2(float(p.x), float(p.y)) + off;
   RayItem r;
   camera_ray(cam, px, r.origin, r.dir);
