@@ -6,3 +6,11 @@ if(TARGET raio_vulkan)
   target_compile_definitions(raio PRIVATE RAIO_HAS_VULKAN=1)
 endif()
 target_compile_definitions(raio PRIVATE RAIO_VERSION="${PROJECT_VERSION}")
+# raio_git_revision.h: the commit in `raio --version`, refreshed on every build.
+add_custom_target(raio_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/raio_git_revision.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_revision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/raio_git_revision.h
+  COMMENT "raio --version: git revision")
+add_dependencies(raio raio_git_revision)
+target_include_directories(raio PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -8,11 +8,13 @@
 #include "engine/error.h"
 #include "info_command.h"
 #include "profile_command.h"
+#include "raio_git_revision.h"
 #include "render_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Raio: a hybrid stream ray tracer (Vulkan compute and multithreaded CPU)", "raio"};
-  app.set_version_flag("--version", std::string("raio ") + RAIO_VERSION);
+  // The revision is part of the version: raio-farm compares this line between client and workers.
+  app.set_version_flag("--version", std::string("raio ") + RAIO_VERSION + " (git " + RAIO_GIT_REVISION + ")");
   app.require_subcommand(1);
   raio::app::add_render_command(app);
   raio::app::add_info_command(app);

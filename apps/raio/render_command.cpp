@@ -1,12 +1,15 @@
 #include "render_command.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "backend_choice.h"
+#include "crop_option.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
@@ -29,7 +32,24 @@ struct RenderOptions {
   std::string print_graph;  // "", text or dot
   bool quiet = false;
   bool allow_external_uris = false;
+  std::optional<std::string> crop;         // X0,Y0,X1,Y1
+  std::optional<std::string> crop_window;  // FX0,FX1,FY0,FY1
 };
+
+// The crop as the renderer's region (empty: the whole frame).
+PixelRect crop_region(const RenderOptions& o, const RenderSettings& s) {
+  if (o.crop && o.crop_window) throw Error("--crop", "give --crop or --crop-window, not both");
+  if (o.crop) return parse_crop(*o.crop, s.width, s.height);
+  if (o.crop_window) return parse_crop_window(*o.crop_window, s.width, s.height);
+  return {};
+}
+
+double ms_since(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
 
 std::string stage_summary(const FrameStats& s) {
   std::string out;
@@ -42,6 +62,7 @@ std::string stage_summary(const FrameStats& s) {
 }
 
 void run(const RenderOptions& o) {
+  auto clock = std::chrono::steady_clock::now();
   RenderSettings s = o.settings;
   if (o.intersect == "watertight")
     s.method = IntersectMethod::watertight;
@@ -59,10 +80,14 @@ void run(const RenderOptions& o) {
     throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
   s.aov = !o.aov.empty();
   validate(s);
+  s.region = crop_region(o, s);
   // Everything that can fail cheaply fails before the render starts.
   check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
+  // Where a process's time goes (raio-farm reports it per task): load, prepare, render, write.
+  ms_since(clock);
   Scene scene = load_scene_spec(o.scene, GltfOptions{o.allow_external_uris});
+  const double load_ms = ms_since(clock);
   if (!o.quiet)
     for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
   if (!o.quiet && (scene.dropped_degenerate || scene.dropped_nonfinite))
@@ -77,6 +102,7 @@ void run(const RenderOptions& o) {
   if (!o.quiet && !choice.reason.empty())
     std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
   choice.backend->load_scene(job.prepared);
+  const double prepare_ms = ms_since(clock);
   TileScheduler devices({choice.backend.get()});
   Progress progress("rendering", !o.quiet);
   FrameCallbacks cb;
@@ -98,9 +124,16 @@ void run(const RenderOptions& o) {
   if (o.backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
+  const double render_ms = ms_since(clock);
   write_image(o.output, result, o.aov);
+  const double write_ms = ms_since(clock);
   if (!o.stats.empty()) {
-    const nlohmann::json j = stats_json(job, result);
+    nlohmann::json j = stats_json(job, result);
+    const PixelRect& r = result.region;
+    j["image"] = {{"width", s.width}, {"height", s.height}};
+    j["crop"] = {{"x0", r.x}, {"y0", r.y}, {"x1", r.x + r.w}, {"y1", r.y + r.h}};
+    j["cameras"] = scene.cameras.size();
+    j["process_ms"] = {{"load", load_ms}, {"prepare", prepare_ms}, {"render", render_ms}, {"write", write_ms}};
     const std::string tmp = o.stats + ".tmp";
     {
       std::ofstream f(tmp);
@@ -110,9 +143,10 @@ void run(const RenderOptions& o) {
     std::rename(tmp.c_str(), o.stats.c_str());
   }
   const FrameStats& st = result.stats;
+  const std::string crop = s.region.empty() ? std::string() : " crop " + result.region.text();
   if (!o.quiet)
-    std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                st.backend.c_str(), st.device.c_str(), s.width, s.height, s.spp, job.triangles,
+    std::printf("raio: %s (%s) %ux%u%s %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                st.backend.c_str(), st.device.c_str(), s.width, s.height, crop.c_str(), s.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
 }
@@ -148,6 +182,10 @@ void add_render_command(CLI::App& app) {
       ->expected(0, 1)
       ->default_str("text")
       ->check(CLI::IsMember({"text", "dot", ""}));
+  cmd->add_option("--crop", o->crop,
+                  "Render only pixels X0 <= x < X1, Y0 <= y < Y1 of the full frame (same camera and samples)");
+  cmd->add_option("--crop-window", o->crop_window,
+                  "Render only the normalised window FX0,FX1,FY0,FY1 of the frame (pbrt's --cropwindow)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress, notes or summary");
   cmd->add_flag("--allow-external-uris", o->allow_external_uris,
                 "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
