@@ -10,6 +10,7 @@
 
 #include "backend_choice.h"
 #include "crop_option.h"
+#include "crop_stream.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
@@ -34,6 +35,7 @@ struct RenderOptions {
   bool allow_external_uris = false;
   std::optional<std::string> crop;         // X0,Y0,X1,Y1
   std::optional<std::string> crop_window;  // FX0,FX1,FY0,FY1
+  bool crops_from_stdin = false;
 };
 
 // The crop as the renderer's region (empty: the whole frame).
@@ -81,8 +83,11 @@ void run(const RenderOptions& o) {
   s.aov = !o.aov.empty();
   validate(s);
   s.region = crop_region(o, s);
+  if (o.crops_from_stdin && (!s.region.empty() || !o.stats.empty() || !o.print_graph.empty()))
+    throw Error("--crops-from-stdin", "reads its crops and outputs from stdin: drop --crop, --crop-window, --stats "
+                                      "and --print-graph");
   // Everything that can fail cheaply fails before the render starts.
-  check_output_path(o.output, o.aov);
+  if (!o.crops_from_stdin) check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
   // Where a process's time goes (raio-farm reports it per task): load, prepare, render, write.
   ms_since(clock);
@@ -104,6 +109,19 @@ void run(const RenderOptions& o) {
   choice.backend->load_scene(job.prepared);
   const double prepare_ms = ms_since(clock);
   TileScheduler devices({choice.backend.get()});
+  auto check_validation = [&] {
+    if (o.backend.validation && validation_messages() > 0)
+      throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
+  };
+  if (o.crops_from_stdin) {
+    const nlohmann::json ready = {{"ready", true},          {"load_ms", load_ms},     {"prepare_ms", prepare_ms},
+                                  {"width", s.width},       {"height", s.height},     {"cameras", scene.cameras.size()},
+                                  {"triangles", job.triangles}};
+    std::printf("%s\n", ready.dump().c_str());
+    std::fflush(stdout);
+    serve_crops(job, devices, o.aov, check_validation, std::cin, stdout);
+    return;
+  }
   Progress progress("rendering", !o.quiet);
   FrameCallbacks cb;
   cb.progress = [&](double f) { progress.update(f); };
@@ -121,8 +139,7 @@ void run(const RenderOptions& o) {
   };
   RenderResult result = render_frame(job, devices, cb);
   progress.finish();
-  if (o.backend.validation && validation_messages() > 0)
-    throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
+  check_validation();
 
   const double render_ms = ms_since(clock);
   write_image(o.output, result, o.aov);
@@ -186,6 +203,9 @@ void add_render_command(CLI::App& app) {
                   "Render only pixels X0 <= x < X1, Y0 <= y < Y1 of the full frame (same camera and samples)");
   cmd->add_option("--crop-window", o->crop_window,
                   "Render only the normalised window FX0,FX1,FY0,FY1 of the frame (pbrt's --cropwindow)");
+  cmd->add_flag("--crops-from-stdin", o->crops_from_stdin,
+                "Load the scene once, then render one crop per stdin line 'X0,Y0,X1,Y1 OUTPUT', answering a JSON "
+                "line each on stdout (raio-farm's resident workers)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress, notes or summary");
   cmd->add_flag("--allow-external-uris", o->allow_external_uris,
                 "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
