@@ -1,4 +1,5 @@
 add_subdirectory(raio)
+add_subdirectory(raio-farm)
 if(RAIO_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raio-view/CMakeLists.txt)
   add_subdirectory(raio-view)
 endif()

@@ -1,0 +1,153 @@
+"""The Dask side: a LocalCluster of single-threaded worker processes (--workers N) or an existing
+scheduler (--scheduler tcp://HOST:8786); the start-up checks every worker passes (same raio
+version as the client), the scene shipped to workers that lack it, and the thread count each
+worker's tasks give raio."""
+
+import logging
+import os
+import shutil
+import tempfile
+import time
+from urllib.parse import urlsplit
+
+import cloudpickle
+
+from raio_farm import worker_task
+from raio_farm.errors import FarmError, one_line
+
+# Workers need Dask and raio, not this package: the task code travels with each task.
+cloudpickle.register_pickle_by_value(worker_task)
+
+
+def _quiet_dask_logs():
+    # A killed worker or a refused connection is reported by raio-farm in one line; Dask's own
+    # tracebacks on the way would bury it.
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+def host_of(address):
+    try:
+        return urlsplit(address).hostname or address
+    except ValueError:
+        return address
+
+
+class Farm:
+    """A connected client and what the run knows about the workers."""
+
+    def __init__(self, workers=None, scheduler=None, connect_timeout=10.0, quiet=False):
+        from distributed import Client, LocalCluster
+
+        _quiet_dask_logs()
+        self.cluster = None
+        self.local_dir = None
+        self.started_ms = 0.0
+        t0 = time.time()
+        if scheduler:
+            try:
+                self.client = Client(scheduler, timeout=connect_timeout, set_as_default=False)
+            except (OSError, TimeoutError) as e:
+                raise FarmError("--scheduler " + scheduler, "cannot connect (%s)" % one_line(e)) from None
+            except ValueError as e:
+                raise FarmError("--scheduler " + scheduler, one_line(e)) from None
+            try:
+                self.client.wait_for_workers(1, timeout=connect_timeout)
+            except (TimeoutError, OSError):
+                self.close()
+                raise FarmError("--scheduler " + scheduler,
+                                "no worker joined within %g s (start some with: dask worker %s --nthreads 1)"
+                                % (connect_timeout, scheduler)) from None
+        else:
+            self.local_dir = tempfile.mkdtemp(prefix="raio-farm-")
+            try:
+                self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=logging.CRITICAL,
+                                            local_directory=self.local_dir)
+                self.client = Client(self.cluster, set_as_default=False)
+            except Exception as e:
+                self.close()
+                raise FarmError("--workers %d" % workers, "cannot start a local cluster: %s" % one_line(e)) from None
+        self.started_ms = (time.time() - t0) * 1e3
+        self.refused = set()
+
+    def close(self):
+        client = getattr(self, "client", None)
+        if client is not None:
+            try:
+                client.close()
+            except Exception:
+                pass
+        if self.cluster is not None:
+            try:
+                self.cluster.close()
+            except Exception:
+                pass
+        if self.local_dir:
+            shutil.rmtree(self.local_dir, ignore_errors=True)
+
+    def workers(self):
+        """Address -> Dask's worker info, as the scheduler sees them now."""
+        return dict(self.client.scheduler_info().get("workers", {}))
+
+    def check_workers(self, version, worker_raio, client_raio):
+        """Every worker's raio must print the client's version line: a frame stitched from two
+        renderer versions is wrong. Returns {address: threads for raio} for the workers now
+        connected (cores of the host shared over the task slots of every worker on it)."""
+        infos = self.client.run(worker_task.worker_info, worker_raio, client_raio)
+        for addr, info in sorted(infos.items()):
+            if "error" in info:
+                raise FarmError("worker " + addr, info["error"])
+            if info["version"] != version:
+                raise FarmError("worker " + addr,
+                                "runs '%s' (%s) but the client runs '%s': refused, an image stitched from two renderer "
+                                "versions would be wrong (install the same raio on every worker)"
+                                % (info["version"], info["raio"], version))
+        sched = self.workers()
+        slots = {}
+        for addr, w in sched.items():
+            slots[host_of(addr)] = slots.get(host_of(addr), 0) + int(w.get("nthreads", 1))
+        table = {}
+        for addr, info in infos.items():
+            table[addr] = max(1, info["cores"] // max(1, slots.get(host_of(addr), 1)))
+        return table
+
+    def ship_scene(self, bundle, workers=None):
+        """Installs the scene on the workers (all, or those named) that lack it; returns
+        (workers it was sent to, bytes, ms)."""
+        if bundle.builtin:
+            return [], 0, 0.0
+        t0 = time.time()
+        has = self.client.run(worker_task.has_scene, bundle.hash, workers=workers)
+        lacking = sorted(a for a, ok in has.items() if not ok)
+        if lacking:
+            self.client.run(worker_task.install_scene, bundle.hash, bundle.files, workers=lacking)
+        return lacking, bundle.size() * len(lacking), (time.time() - t0) * 1e3
+
+    def close_residents(self):
+        try:
+            self.client.run(worker_task.close_residents)
+        except Exception:
+            pass
+
+
+def client_version(raio):
+    import subprocess
+
+    try:
+        out = subprocess.run([raio, "--version"], capture_output=True, text=True, timeout=60)
+    except OSError as e:
+        raise FarmError(raio, "cannot run raio: %s" % e.strerror) from None
+    line = out.stdout.strip().splitlines()[0] if out.stdout.strip() else ""
+    if out.returncode != 0 or not line:
+        raise FarmError(raio, "'--version' failed: %s" % one_line(out.stderr or out.stdout))
+    return line
+
+
+def find_client_raio(explicit):
+    cand = explicit or os.environ.get("RAIO_FARM_RAIO") or shutil.which("raio")
+    if not cand:
+        raise FarmError("--raio", "no raio executable found (give --raio PATH or put raio on PATH)")
+    if not os.path.isfile(cand) or not os.access(cand, os.X_OK):
+        raise FarmError(cand, "not an executable raio")
+    return os.path.abspath(cand)

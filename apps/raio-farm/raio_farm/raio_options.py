@@ -1,0 +1,26 @@
+"""Which `raio render` options raio-farm passes to every tile, which it reads itself, and which
+it refuses. tests/farm checks this table against `raio render --help`, so a new raio option
+cannot slip through unhandled."""
+
+# Given to every tile's raio as they are: raio validates them (in raio-farm's preflight).
+PASS_VALUE = ("--width", "--height", "--spp", "--depth", "--backend", "--cpu-batch", "--device",
+              "--seed", "--intersect", "--accel", "--ambient")
+PASS_FLAG = ("--validation",)
+
+# Read by raio-farm: --threads is per task; --aov also picks the channels stitched; --camera,
+# --crop and --crop-window decide the tiles; -o, --stats and -q are the farm's own.
+FARM_READ = ("--threads", "--aov", "--camera", "--crop", "--crop-window", "--output", "--stats", "--quiet")
+
+# Meaningless for a farm, with the reason given to the user.
+REFUSED = {
+    "--print-graph": "not available in raio-farm (run raio render --print-graph)",
+    "--crops-from-stdin": "is how raio-farm talks to its workers' raio; not an option of raio-farm",
+    "--allow-external-uris": "not available in raio-farm: it ships only the files beside the scene to its workers",
+}
+
+# Options of `raio render --help` that only the command-line parser itself has.
+HELP_ONLY = ("--help",)
+
+
+def known():
+    return set(PASS_VALUE) | set(PASS_FLAG) | set(FARM_READ) | set(REFUSED) | set(HELP_ONLY)

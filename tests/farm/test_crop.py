@@ -1,0 +1,97 @@
+"""raio render --crop / --crop-window: pieces pasted together are the full render bit for
+bit (beauty and every AOV), for odd image sizes and cuts that do not divide the image; the
+normalised window follows pbrt's rule; bad crops are one-line errors that write nothing."""
+
+import os
+
+import numpy as np
+import pytest
+
+from farm_support import RAIO, assert_one_line_error, raio, read, run, same_bits, write_scene
+
+AOVS = "depth,normal,albedo,primid"
+
+
+def render_pieces(tmp_path, scene, width, height, xs, ys, ext, extra):
+    full = tmp_path / ("full" + ext)
+    raio(scene, "--width", width, "--height", height, "-o", full, "-q", *extra)
+    want, names, _, _ = read(full)
+    got = np.zeros_like(want)
+    covered = np.zeros(want.shape[:2], dtype=int)
+    for y0, y1 in zip(ys, ys[1:]):
+        for x0, x1 in zip(xs, xs[1:]):
+            piece = tmp_path / ("piece-%d-%d%s" % (x0, y0, ext))
+            raio(scene, "--width", width, "--height", height, "--crop", "%d,%d,%d,%d" % (x0, y0, x1, y1),
+                 "-o", piece, "-q", *extra)
+            px, pnames, data, display = read(piece)
+            assert pnames == names
+            assert px.shape[:2] == (y1 - y0, x1 - x0)
+            if ext == ".exr":
+                # The crop is the data window inside the full display window.
+                assert data == (x0, y0, x1 - x0, y1 - y0)
+                assert display == (0, 0, width, height)
+            got[y0:y1, x0:x1] = px
+            covered[y0:y1, x0:x1] += 1
+    assert (covered == 1).all()
+    return want, got
+
+
+def test_exr_pieces_with_every_aov_equal_the_full_render(tmp_path):
+    # 97 x 61 cut at uneven places, 3 jittered samples per pixel, every AOV channel.
+    want, got = render_pieces(tmp_path, "paper:f9", 97, 61, [0, 1, 30, 64, 97], [0, 17, 18, 61], ".exr",
+                              ["--spp", "3", "--aov", AOVS, "--backend", "cpu"])
+    assert same_bits(want, got)
+    assert np.isfinite(want).all() and want[..., :3].max() > 0.1  # a real image, not black
+
+
+def test_png_pieces_of_a_gltf_scene_equal_the_full_render(tmp_path):
+    scene = write_scene(str(tmp_path / "scene"))
+    want, got = render_pieces(tmp_path, scene, 83, 57, [0, 40, 41, 83], [0, 29, 57], ".png",
+                              ["--spp", "2", "--camera", "1", "--backend", "cpu"])
+    assert same_bits(want, got)
+    assert len(np.unique(want)) > 20
+
+
+def test_crop_window_uses_pbrts_rule(tmp_path):
+    w, h = 97, 61
+    fx0, fx1, fy0, fy1 = 0.1, 0.55, 0.2, 0.9
+    # pbrt: pixel bounds ceil(res * window), computed in float.
+    c = lambda side, t: int(np.ceil(np.float32(side) * np.float32(t)))
+    box = (c(w, fx0), c(h, fy0), c(w, fx1), c(h, fy1))
+    assert box == (10, 13, 54, 55)
+    a, b = tmp_path / "window.exr", tmp_path / "crop.exr"
+    raio("paper:f9", "--width", w, "--height", h, "--crop-window", "%g,%g,%g,%g" % (fx0, fx1, fy0, fy1), "-o", a, "-q")
+    raio("paper:f9", "--width", w, "--height", h, "--crop", "%d,%d,%d,%d" % box, "-o", b, "-q")
+    pa, _, da, _ = read(a)
+    pb, _, db, _ = read(b)
+    assert da == db == (10, 13, 44, 42)
+    assert same_bits(pa, pb)
+
+
+@pytest.mark.parametrize("flag,value,words", [
+    ("--crop", "1,2,3", ["--crop", "four comma-separated"]),
+    ("--crop", "a,0,4,4", ["--crop", "'a' is not a non-negative integer"]),
+    ("--crop", "-1,0,4,4", ["--crop", "'-1'"]),
+    ("--crop", "1.5,0,4,4", ["--crop", "'1.5'"]),
+    ("--crop", "5,0,5,10", ["--crop", "empty or reversed"]),
+    ("--crop", "9,0,5,10", ["--crop", "empty or reversed"]),
+    ("--crop", "0,0,65,10", ["--crop", "outside the 64x48 image"]),
+    ("--crop", "0,40,10,49", ["--crop", "outside the 64x48 image"]),
+    ("--crop", "", ["--crop"]),
+    ("--crop-window", "0.5,0.1,0,1", ["--crop-window", "empty or reversed"]),
+    ("--crop-window", "0,1.5,0,1", ["--crop-window", "outside [0, 1]"]),
+    ("--crop-window", "x,1,0,1", ["--crop-window", "'x' is not a number"]),
+    ("--crop-window", "0,1,0", ["--crop-window", "four comma-separated"]),
+    ("--crop-window", "0.501,0.51,0,1", ["--crop-window", "holds no pixel"]),
+])
+def test_bad_crop_is_a_one_line_error_and_writes_nothing(tmp_path, flag, value, words):
+    out = tmp_path / "out.png"
+    p = run([RAIO, "render", "paper:f9", "--width", "64", "--height", "48", flag, value, "-o", str(out)])
+    assert_one_line_error(p, *words)
+    assert os.listdir(tmp_path) == []
+
+
+def test_crop_and_crop_window_together_is_an_error(tmp_path):
+    p = run([RAIO, "render", "paper:f9", "--crop", "0,0,4,4", "--crop-window", "0,1,0,1", "-o", str(tmp_path / "o.png")])
+    assert_one_line_error(p, "not both")
+    assert os.listdir(tmp_path) == []
