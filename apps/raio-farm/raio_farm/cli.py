@@ -11,9 +11,8 @@ import tempfile
 import time
 
 from raio_farm import raio_options
-from raio_farm.cluster import Farm, client_version, find_client_raio
 from raio_farm.errors import FarmError, one_line
-from raio_farm.farm import make_frames, render_frames
+from raio_farm.raio_exe import client_version, find_client_raio
 from raio_farm.scene_bundle import bundle_scene
 from raio_farm.tiles import Rect, parse_crop, parse_crop_window
 
@@ -168,10 +167,9 @@ def _raio_error(stderr, status):
 
 
 class Preflight:
-    """Two one-pixel raio runs on the client: the options on a one-triangle scene (every value
-    checked as raio checks it, before any worker sees it; awaited before the cluster starts),
-    and the scene with the cheapest settings (it loads, the camera exists, how many cameras;
-    it runs while the cluster starts)."""
+    """Two one-pixel raio runs on the client, side by side: the options on a one-triangle scene
+    (every value checked as raio checks it, before any worker sees it) and the scene with the
+    cheapest settings (it loads, the camera exists, how many cameras it has)."""
 
     def __init__(self, raio, opts, args, ext):
         self.dir = tempfile.mkdtemp(prefix="raio-farm-preflight-")
@@ -190,25 +188,17 @@ class Preflight:
                      "--stats", os.path.join(self.dir, "scene.json")]
         self.procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
                       for c in (opt_cmd, scene_cmd)]
-        self.err = [None, None]
 
-    def _wait(self, i):
-        if self.err[i] is None:
-            self.err[i] = self.procs[i].communicate()[1]
-        p = self.procs[i]
-        if p.returncode != 0:
-            raise FarmError("", _raio_error(self.err[i], p.returncode))
-
-    def options_ok(self):
-        self._wait(0)
-
-    def scene(self):
-        """(width, height, cameras in the scene, raio's warnings and notes)."""
-        self._wait(1)
+    def result(self):
+        """(width, height, cameras in the scene, raio's warnings and notes on the scene)."""
+        errs = [p.communicate()[1] for p in self.procs]
         self.ms = (time.time() - self.t0) * 1e3
+        for p, err in zip(self.procs, errs):
+            if p.returncode != 0:
+                raise FarmError("", _raio_error(err, p.returncode))
         with open(os.path.join(self.dir, "scene.json")) as f:
             scene = json.load(f)
-        notes = [l.strip() for l in self.err[1].splitlines()
+        notes = [l.strip() for l in errs[1].splitlines()
                  if l.startswith("raio: warning:") or (l.startswith("raio: note:") and "acceleration:" not in l)]
         return scene["image"]["width"], scene["image"]["height"], scene["cameras"], notes
 
@@ -253,6 +243,8 @@ def run(opts):
         parent = os.path.dirname(os.path.abspath(opts.checkpoint))
         if not os.path.isdir(parent):
             raise FarmError(opts.checkpoint, "checkpoint folder's parent '%s' does not exist" % parent)
+    if opts.stats and not os.path.isdir(os.path.dirname(os.path.abspath(opts.stats))):
+        raise FarmError(opts.stats, "folder '%s' does not exist" % os.path.dirname(opts.stats))
     bundle = bundle_scene(opts.scene)
     args = pass_args(opts)
 
@@ -260,23 +252,9 @@ def run(opts):
     farm = None
     log = {"version": version, "scene": opts.scene, "scene_bytes": bundle.size()}
     try:
-        preflight.options_ok()
-        workers = opts.workers
-        if not opts.scheduler and not workers:
-            workers = max(1, len(os.sched_getaffinity(0)))
-        farm = Farm(workers=workers, scheduler=opts.scheduler, connect_timeout=opts.connect_timeout, quiet=opts.quiet)
-        log["cluster_ms"] = farm.started_ms
-        # The workers' checks and the scene's transfer overlap the preflight too.
-        t0 = time.time()
-        threads_by_worker = farm.check_workers(version, opts.worker_raio, raio)
-        log["check_ms"] = (time.time() - t0) * 1e3
-        sent, sent_bytes, ship_ms = farm.ship_scene(bundle)
-        log["scene_ship"] = {"workers": sent, "bytes": sent_bytes, "ms": ship_ms}
-        width, height, ncams, notes = preflight.scene()
+        # Every mistake in the options or the scene is found here, before any cluster work.
+        width, height, ncams, notes = preflight.result()
         log["preflight_ms"] = preflight.ms
-        if not opts.quiet:
-            for n in notes:
-                print(n, file=sys.stderr)
         if opts.crop is not None:
             region = parse_crop(opts.crop, width, height)
         elif opts.crop_window is not None:
@@ -287,6 +265,24 @@ def run(opts):
         for cam in cameras:
             if cam is not None:
                 check_output(opts.output.replace("{camera}", str(cam)), aovs)
+        if not opts.quiet:
+            for n in notes:
+                print(n, file=sys.stderr)
+
+        # Dask is imported only now: it costs about a second.
+        from raio_farm.cluster import Farm
+        from raio_farm.farm import make_frames, render_frames
+
+        workers = opts.workers
+        if not opts.scheduler and not workers:
+            workers = max(1, len(os.sched_getaffinity(0)))
+        farm = Farm(workers=workers, scheduler=opts.scheduler, connect_timeout=opts.connect_timeout)
+        log["cluster_ms"] = farm.started_ms
+        t0 = time.time()
+        threads_by_worker = farm.check_workers(version, opts.worker_raio, raio)
+        log["check_ms"] = (time.time() - t0) * 1e3
+        sent, sent_bytes, ship_ms = farm.ship_scene(bundle)
+        log["scene_ship"] = {"workers": sent, "bytes": sent_bytes, "ms": ship_ms}
 
         request = {"scene": bundle.task_ref(), "args": args, "version": version, "worker_raio": opts.worker_raio,
                    "client_raio": raio, "threads": opts.threads, "threads_by_worker": threads_by_worker,
@@ -324,13 +320,14 @@ def _write_stats(path, log, opts, width, height, region):
 def _summary(log, frames, opts, width, height, seconds):
     outs = ", ".join(f.output for f in frames)
     nw = len(log.get("workers", {}))
-    print("raio-farm: %d tiles (%d from checkpoint, %d retried) of %d frame%s %dx%d on %d worker%s in %.2f s -> %s"
-          % (log["tiles_total"], log["tiles_from_checkpoint"], log.get("retried", 0), len(frames),
+    n = log["tiles_total"]
+    print("raio-farm: %d tile%s (%d from checkpoint, %d retried) of %d frame%s %dx%d on %d worker%s in %.2f s -> %s"
+          % (n, "s" if n != 1 else "", log["tiles_from_checkpoint"], log.get("retried", 0), len(frames),
              "s" if len(frames) > 1 else "", width, height, nw, "s" if nw != 1 else "", seconds, outs),
           file=sys.stderr)
     for addr, w in sorted(log.get("workers", {}).items()):
-        print("raio-farm:   %s: %d tiles, %d pixels, %.2f s rendering" % (addr, w["tiles"], w["pixels"],
-                                                                          w["render_ms"] / 1e3), file=sys.stderr)
+        print("raio-farm:   %s: %d tile%s, %d pixels, %.2f s rendering"
+              % (addr, w["tiles"], "s" if w["tiles"] != 1 else "", w["pixels"], w["render_ms"] / 1e3), file=sys.stderr)
 
 
 def main(argv=None):

@@ -4,7 +4,6 @@ version as the client), the scene shipped to workers that lack it, and the threa
 worker's tasks give raio."""
 
 import logging
-import os
 import shutil
 import tempfile
 import time
@@ -36,7 +35,7 @@ def host_of(address):
 class Farm:
     """A connected client and what the run knows about the workers."""
 
-    def __init__(self, workers=None, scheduler=None, connect_timeout=10.0, quiet=False):
+    def __init__(self, workers=None, scheduler=None, connect_timeout=10.0):
         from distributed import Client, LocalCluster
 
         _quiet_dask_logs()
@@ -129,25 +128,3 @@ class Farm:
             self.client.run(worker_task.close_residents)
         except Exception:
             pass
-
-
-def client_version(raio):
-    import subprocess
-
-    try:
-        out = subprocess.run([raio, "--version"], capture_output=True, text=True, timeout=60)
-    except OSError as e:
-        raise FarmError(raio, "cannot run raio: %s" % e.strerror) from None
-    line = out.stdout.strip().splitlines()[0] if out.stdout.strip() else ""
-    if out.returncode != 0 or not line:
-        raise FarmError(raio, "'--version' failed: %s" % one_line(out.stderr or out.stdout))
-    return line
-
-
-def find_client_raio(explicit):
-    cand = explicit or os.environ.get("RAIO_FARM_RAIO") or shutil.which("raio")
-    if not cand:
-        raise FarmError("--raio", "no raio executable found (give --raio PATH or put raio on PATH)")
-    if not os.path.isfile(cand) or not os.access(cand, os.X_OK):
-        raise FarmError(cand, "not an executable raio")
-    return os.path.abspath(cand)

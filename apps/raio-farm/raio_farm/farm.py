@@ -186,6 +186,8 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
             task.failures += 1
             task.last_message = res.get("message", "failed")
             task.last_worker = worker
+            log.setdefault("failures", []).append({"frame": task.frame, "tile": rect.crop_arg(), "worker": worker,
+                                                   "message": task.last_message})
             if task.failures > opts.retries:
                 raise FarmError("tile %s of %s" % (rect.text(), fr.output),
                                 "failed %d time%s; last on worker %s: %s"

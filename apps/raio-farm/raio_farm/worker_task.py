@@ -176,8 +176,10 @@ class Resident:
         except ValueError:
             self.ready = None
         if not self.ready or not self.ready.get("ready"):
+            self.proc.wait()
+            why = self.error_text() or "raio ended before it was ready (status %s)" % self.proc.returncode
             self.close()
-            raise RuntimeError(self.error_text() or "raio ended before it was ready")
+            raise RuntimeError(why)
         self.last_used = time.time()
 
     def error_text(self):

@@ -1,0 +1,223 @@
+"""raio-farm on a LocalCluster of 2 worker processes: its images equal raio render's bit for
+bit (EXR with AOVs, PNG, any tile size, crops, several cameras); the scene reaches workers that
+share no files with the client; a worker killed mid-frame, a failing or flaky worker and a
+worker with another raio version; checkpoints after a crash."""
+
+import json
+import os
+import signal
+import stat
+import subprocess
+import time
+
+import pytest
+
+from farm_support import FARM, RAIO, assert_one_line_error, farm, raio, read, same_bits, write_scene
+
+AOVS = "depth,normal,albedo,primid"
+
+
+def farm_ok(cluster, *args):
+    p = farm(*args, "--scheduler", cluster.address)
+    assert p.returncode == 0, p.stderr
+    return p
+
+
+def stats_of(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def assert_same_image(a, b):
+    pa, na, da, wa = read(a)
+    pb, nb, db, wb = read(b)
+    assert na == nb
+    assert (da, wa) == (db, wb)
+    assert same_bits(pa, pb)
+
+
+def test_exr_with_every_aov_equals_raio_render(cluster, tmp_path):
+    common = ["paper:f9", "--width", "101", "--height", "67", "--spp", "3", "--aov", AOVS, "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.exr", "-q")
+    farm_ok(cluster, "render", *common, "--tile", "24", "-o", tmp_path / "farm.exr", "--stats", tmp_path / "s.json")
+    assert_same_image(tmp_path / "ref.exr", tmp_path / "farm.exr")
+    s = stats_of(tmp_path / "s.json")
+    assert s["tiles_total"] == 5 * 3 and s["tiles_submitted"] == 15  # 24 divides neither side
+    assert sum(w["tiles"] for w in s["workers"].values()) == 15
+    assert sum(w["pixels"] for w in s["workers"].values()) == 101 * 67
+    assert sorted(os.listdir(tmp_path)) == ["farm.exr", "ref.exr", "s.json"]
+
+
+@pytest.mark.parametrize("tile,per_tile", [(7, False), (1000, False), (16, True)])
+def test_png_equals_raio_render_for_any_tile_size(cluster, tmp_path, tile, per_tile):
+    common = ["paper:f9", "--width", "64", "--height", "45", "--spp", "2", "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.png", "-q")
+    extra = ["--process-per-tile"] if per_tile else []
+    farm_ok(cluster, "render", *common, "--tile", tile, *extra, "-o", tmp_path / "farm.png")
+    assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
+
+
+def test_gltf_scene_reaches_workers_that_share_no_files(cluster, tmp_path):
+    scene = write_scene(str(tmp_path / "client-scene"))
+    common = [scene, "--width", "90", "--height", "70", "--camera", "1", "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.png", "-q")
+    farm_ok(cluster, "render", *common, "--tile", "32", "-o", tmp_path / "farm.png", "--stats", tmp_path / "s.json")
+    assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
+    dirs = cluster.local_dirs()
+    assert len(set(dirs.values())) == 2  # one folder per worker
+    client_dir = os.path.realpath(tmp_path / "client-scene")
+    want = {rel: open(os.path.join(client_dir, rel), "rb").read() for rel in ("scene.gltf", "buffers/geo metry.bin")}
+    for addr, d in dirs.items():
+        scenes = os.path.join(d, "raio-farm", "scenes")
+        (h,) = os.listdir(scenes)  # each worker holds its own copy, by content hash
+        for rel, data in want.items():
+            assert open(os.path.join(scenes, h, rel), "rb").read() == data
+    tasks = stats_of(tmp_path / "s.json")["tasks"]
+    assert tasks
+    for t in tasks:
+        # Every tile was rendered from the worker's own copy, never from the client's folder.
+        assert os.path.realpath(t["scene_path"]).startswith(os.path.realpath(dirs[t["worker"]]) + os.sep)
+        assert not os.path.realpath(t["scene_path"]).startswith(client_dir)
+
+
+def test_frames_renders_every_camera(cluster, tmp_path):
+    scene = write_scene(str(tmp_path / "scene"))
+    common = ["--width", "48", "--height", "40", "--backend", "cpu", "--aov", "primid"]
+    for cam in (0, 1):
+        raio(scene, *common, "--camera", cam, "-o", tmp_path / ("ref_%d.exr" % cam), "-q")
+    farm_ok(cluster, "frames", scene, *common, "--cameras", "all", "--tile", "20", "-o", str(tmp_path / "out_{camera}.exr"))
+    for cam in (0, 1):
+        assert_same_image(tmp_path / ("ref_%d.exr" % cam), tmp_path / ("out_%d.exr" % cam))
+    p = farm("frames", scene, *common, "--cameras", "0,7", "-o", str(tmp_path / "bad_{camera}.exr"), "--scheduler",
+             cluster.address)
+    assert_one_line_error(p, "--cameras", "7 is out of range", "2 camera(s)")
+    assert not any(n.startswith("bad_") for n in os.listdir(tmp_path))
+
+
+def test_crop_through_the_farm_is_raio_renders_crop(cluster, tmp_path):
+    common = ["paper:f9", "--width", "80", "--height", "60", "--crop", "13,7,71,50", "--aov", "depth", "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.exr", "-q")
+    farm_ok(cluster, "render", *common, "--tile", "16", "-o", tmp_path / "farm.exr")
+    assert_same_image(tmp_path / "ref.exr", tmp_path / "farm.exr")
+    _, _, data, display = read(tmp_path / "farm.exr")
+    assert data == (13, 7, 58, 43) and display == (0, 0, 80, 60)
+
+
+# A frame long enough (48 tiles of 20 x 20 at 512 spp) to catch a worker in the middle of it.
+SLOW = ["paper:f9", "--width", "160", "--height", "120", "--spp", "512", "--backend", "cpu"]
+
+
+def processing_tile(cluster, timeout=60):
+    """(worker address, key) of a tile task running now."""
+    end = time.time() + timeout
+    while time.time() < end:
+        for addr, keys in cluster.client.processing().items():
+            for k in keys:
+                if str(k).startswith("raio-tile-"):
+                    return addr, k
+        time.sleep(0.02)
+    raise AssertionError("no tile was ever running")
+
+
+def test_worker_killed_mid_frame_and_the_frame_still_completes(cluster, tmp_path):
+    cluster.wait_for_two()
+    raio(*SLOW, "-o", tmp_path / "ref.exr", "-q")
+    p = subprocess.Popen([FARM, "render", *SLOW, "--tile", "20", "-o", str(tmp_path / "farm.exr"),
+                          "--stats", str(tmp_path / "s.json"), "--scheduler", cluster.address],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    addr, key = processing_tile(cluster)
+    pid = cluster.pids()[addr]
+    os.kill(pid, signal.SIGKILL)
+    out, err = p.communicate(timeout=300)
+    assert p.returncode == 0, err
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)  # that worker process is really gone
+    assert_same_image(tmp_path / "ref.exr", tmp_path / "farm.exr")
+    s = stats_of(tmp_path / "s.json")
+    assert sum(w["tiles"] for w in s["workers"].values()) == 48
+    assert addr not in s["workers"] or s["workers"][addr]["tiles"] < 48
+    cluster.wait_for_two()  # the nanny restarts it for the next tests
+
+
+def wrapper(tmp_path, name, body):
+    path = tmp_path / name
+    path.write_text("#!/bin/sh\n" + body)
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return str(path)
+
+
+def test_checkpoint_resume_renders_only_the_missing_tiles(cluster, tmp_path):
+    # One process per tile, each started 0.2 s late: 24 tiles take long enough to crash the
+    # client in the middle of them.
+    slow = wrapper(tmp_path, "raio-slow", 'sleep 0.2\nexec %s "$@"\n' % RAIO)
+    frame = ["paper:f9", "--width", "120", "--height", "80", "--spp", "16", "--backend", "cpu"]
+    ck = tmp_path / "ck"
+    out = tmp_path / "farm.exr"
+    args = [FARM, "render", *frame, "--tile", "20", "-o", str(out), "--checkpoint", str(ck), "--process-per-tile",
+            "--worker-raio", slow, "--scheduler", cluster.address]
+    p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    def tiles_kept():
+        return [n for d in (ck.iterdir() if ck.exists() else []) if d.is_dir() for n in os.listdir(d)
+                if n.startswith("tile-")]
+
+    end = time.time() + 120
+    while len(tiles_kept()) < 3 and time.time() < end and p.poll() is None:
+        time.sleep(0.02)
+    p.send_signal(signal.SIGKILL)  # the client crashes mid-frame
+    p.wait()
+    assert not out.exists()
+    kept = len(tiles_kept())
+    assert 3 <= kept < 24
+    raio(*frame, "-o", tmp_path / "ref.exr", "-q")
+    r = farm_ok(cluster, *args[1:], "--stats", tmp_path / "s.json")
+    s = stats_of(tmp_path / "s.json")
+    assert s["tiles_from_checkpoint"] == kept
+    assert s["tiles_submitted"] == 24 - kept == len(s["tasks"])
+    assert_same_image(tmp_path / "ref.exr", out)
+    assert "(%d from checkpoint" % kept in r.stderr
+    # Nothing is missing any more: a third run renders nothing.
+    farm_ok(cluster, *args[1:], "--stats", tmp_path / "s2.json")
+    assert stats_of(tmp_path / "s2.json")["tiles_submitted"] == 0
+    assert_same_image(tmp_path / "ref.exr", out)
+
+
+def test_a_tile_that_keeps_failing_ends_in_one_line_and_no_image(cluster, tmp_path):
+    bad = wrapper(tmp_path, "raio-bad", 'if [ "$1" = --version ]; then exec %s --version; fi\n'
+                                        'echo "raio: error: injected failure" >&2\nexit 1\n' % RAIO)
+    out = tmp_path / "out" / "farm.png"
+    out.parent.mkdir()
+    p = farm("render", "paper:f9", "--width", "40", "--height", "30", "--tile", "20", "--retries", "1",
+             "--worker-raio", bad, "-o", out, "--scheduler", cluster.address)
+    line = assert_one_line_error(p, "tile", "failed 2 times", "last on worker tcp://", "injected failure")
+    assert "farm.png" in line
+    assert os.listdir(out.parent) == []
+
+
+def test_a_flaky_worker_is_retried_elsewhere(cluster, tmp_path):
+    # Fails the first time it is started on this machine (mkdir is atomic), then works.
+    marker = tmp_path / "failed-once"
+    flaky = wrapper(tmp_path, "raio-flaky",
+                    'if [ "$1" != --version ] && mkdir %s 2>/dev/null; then echo "raio: error: flake" >&2; exit 1; fi\n'
+                    'exec %s "$@"\n' % (marker, RAIO))
+    common = ["paper:f9", "--width", "50", "--height", "40", "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.png", "-q")
+    farm_ok(cluster, "render", *common, "--tile", "25", "--worker-raio", flaky, "-o", tmp_path / "farm.png",
+            "--stats", tmp_path / "s.json")
+    assert marker.exists()
+    s = stats_of(tmp_path / "s.json")
+    assert s["retried"] == 1
+    (failure,) = s["failures"]
+    assert "flake" in failure["message"]
+    (done,) = [t for t in s["tasks"] if t["tile"] == failure["tile"]]
+    assert done["worker"] != failure["worker"]  # retried elsewhere
+    assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
+
+
+def test_a_worker_with_another_raio_version_is_refused(cluster, tmp_path):
+    other = wrapper(tmp_path, "raio-other", 'if [ "$1" = --version ]; then echo "raio 0.0.9 (git 0123456789ab)"; exit 0; fi\n'
+                                            'exec %s "$@"\n' % RAIO)
+    p = farm("render", "paper:f9", "--width", "40", "--height", "30", "--worker-raio", other,
+             "-o", tmp_path / "farm.png", "--scheduler", cluster.address)
+    assert_one_line_error(p, "worker tcp://", "raio 0.0.9 (git 0123456789ab)", "refused", "two renderer versions")
+    assert not (tmp_path / "farm.png").exists()
