@@ -110,6 +110,8 @@ std::vector<StageStat> stages_of(const std::vector<PassTime>& passes) {
 
 namespace {
 
+constexpr std::size_t kSinkBandPixels = std::size_t{1} << 20;
+
 std::uint32_t bounce_of(const std::string& pass) {
   auto dot = pass.rfind('.');
   if (dot == std::string::npos) return 0;
@@ -198,11 +200,18 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   out.region = region;
   out.width = region.w;
   out.height = region.h;
-  out.image.assign(region.pixels(), glm::vec3(0.0f));
-  if (s.aov) out.aov.assign(region.pixels(), {});
+  if (!cb.sink) out.image.assign(region.pixels(), glm::vec3(0.0f));
+  if (s.aov && !cb.sink) out.aov.assign(region.pixels(), {});
+  std::vector<glm::vec3> mean;  // a band's pixels on their way to the sink
 
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<PixelRect> bands = bands_of(region, devices.max_region_pixels(lights));
+  // A sink gets the frame band by band; the bands are kept small so that the image's memory
+  // grows with a band, not the frame (settings.max_tile_pixels makes them smaller in tests).
+  std::size_t band_pixels = devices.max_region_pixels(lights);
+  if (cb.sink)
+    band_pixels = std::min(band_pixels, std::max<std::size_t>(region.w, s.max_tile_pixels ? s.max_tile_pixels
+                                                                                          : kSinkBandPixels));
+  const std::vector<PixelRect> bands = bands_of(region, band_pixels);
   std::vector<RenderRun> runs;
   HostFilm host;
   const float inv = 1.0f / float(s.spp);
@@ -225,6 +234,12 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
     // The renderer scales by 1/spp as a float multiply (the preview does the same, so its
     // image after N samples is this one bit for bit).
     const std::size_t at = std::size_t(band.y - region.y) * region.w;
+    if (cb.sink) {
+      mean.resize(band.pixels());
+      for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
+      cb.sink(at, mean, s.aov ? std::span<const gpu::AovItem>(host.aov) : std::span<const gpu::AovItem>());
+      continue;
+    }
     for (std::size_t i = 0; i < band.pixels(); ++i) out.image[at + i] = glm::vec3(host.sums[i]) * inv;
     if (s.aov) std::copy(host.aov.begin(), host.aov.end(), out.aov.begin() + std::ptrdiff_t(at));
   }
@@ -233,10 +248,12 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   return out;
 }
 
-RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress) {
+RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
+                          const TileSink& sink) {
   TileScheduler one({&backend});
   FrameCallbacks cb;
   cb.progress = progress;
+  cb.sink = sink;
   return render_frame(job, one, cb);
 }
 

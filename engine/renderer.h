@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -86,11 +87,20 @@ struct RenderResult {
 // light when the scene has none, builds the acceleration structure.
 RenderJob make_render_job(const Scene& scene, const RenderSettings& settings);
 
+// Receives the finished pixels in order: their mean radiance and (with settings.aov) AOVs,
+// for pixels first_pixel, first_pixel + 1, ... of the region (row-major from its top; a piece
+// need not end on a row).
+using TileSink = std::function<void(std::size_t first_pixel, std::span<const glm::vec3> radiance,
+                                    std::span<const gpu::AovItem> aov)>;
+
 struct FrameCallbacks {
   std::function<void(double)> progress;  // fraction done, as tiles and sample chunks finish
   // After the devices started a frame (once per band of a region too big for one film): the
   // graphs they run are scheduler.graph(i) (--print-graph).
   std::function<void(const TileScheduler&)> started;
+  // With a sink, each band of the region goes to it as soon as the band is done and the
+  // RenderResult holds no image: memory grows with a band (a device's film), not the frame.
+  TileSink sink;
 };
 
 // Renders settings.region (default: the whole image) over every device of the scheduler at
@@ -99,7 +109,7 @@ struct FrameCallbacks {
 RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const FrameCallbacks& callbacks = {});
 // One device.
 RenderResult render_frame(const RenderJob& job, Backend& backend,
-                          const std::function<void(double)>& progress = {});
+                          const std::function<void(double)>& progress = {}, const TileSink& sink = {});
 
 // The graph a device runs for tiles of at most tile_pixels and a film of film_pixels (0: the
 // tile's size), for the scheduler and tests.

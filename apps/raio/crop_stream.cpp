@@ -40,7 +40,7 @@ void serve_crops(RenderJob& job, TileScheduler& devices, const std::vector<std::
       RenderResult result = render_frame(job, devices);
       check_validation();
       const auto t1 = std::chrono::steady_clock::now();
-      write_image(output, result, aovs);
+      write_image(output, result, aovs, job.settings.width, job.settings.height);
       const auto t2 = std::chrono::steady_clock::now();
       answer(out, {{"crop", result.region.text()}, {"output", output}, {"render_ms", ms_between(t0, t1)},
                    {"write_ms", ms_between(t1, t2)}});

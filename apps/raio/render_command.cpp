@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "backend_choice.h"
 #include "crop_option.h"
@@ -15,6 +15,7 @@
 #include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "engine/stats_json.h"
+#include "engine/temp_file.h"
 #include "progress.h"
 #include "scene_source.h"
 
@@ -82,6 +83,7 @@ void run(const RenderOptions& o) {
     throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
   s.aov = !o.aov.empty();
   validate(s);
+  validate_threads(o.backend.threads);
   s.region = crop_region(o, s);
   if (o.crops_from_stdin && (!s.region.empty() || !o.stats.empty() || !o.print_graph.empty()))
     throw Error("--crops-from-stdin", "reads its crops and outputs from stdin: drop --crop, --crop-window, --stats "
@@ -122,8 +124,19 @@ void run(const RenderOptions& o) {
     serve_crops(job, devices, o.aov, check_validation, std::cin, stdout);
     return;
   }
+  // The image is written band by band as the frame finishes (memory grows with a band, not the
+  // frame) into a temporary that only becomes o.output once everything below has worked. A
+  // crop is placed in the full frame (EXR's data window).
+  const PixelRect region = frame_region(s);
+  ImageWriter image(o.output, region.w, region.h, o.aov, {region.x, region.y, s.width, s.height});
+  double write_ms = 0.0;
   Progress progress("rendering", !o.quiet);
   FrameCallbacks cb;
+  cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+    auto t = std::chrono::steady_clock::now();
+    image.write(radiance, aov);
+    write_ms += ms_since(t);
+  };
   cb.progress = [&](double f) { progress.update(f); };
   bool printed = false;
   cb.started = [&](const TileScheduler& d) {
@@ -141,9 +154,8 @@ void run(const RenderOptions& o) {
   progress.finish();
   check_validation();
 
-  const double render_ms = ms_since(clock);
-  write_image(o.output, result, o.aov);
-  const double write_ms = ms_since(clock);
+  const double render_ms = ms_since(clock) - write_ms;
+  std::unique_ptr<TempFile> stats;
   if (!o.stats.empty()) {
     nlohmann::json j = stats_json(job, result);
     const PixelRect& r = result.region;
@@ -151,14 +163,12 @@ void run(const RenderOptions& o) {
     j["crop"] = {{"x0", r.x}, {"y0", r.y}, {"x1", r.x + r.w}, {"y1", r.y + r.h}};
     j["cameras"] = scene.cameras.size();
     j["process_ms"] = {{"load", load_ms}, {"prepare", prepare_ms}, {"render", render_ms}, {"write", write_ms}};
-    const std::string tmp = o.stats + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << j.dump(2) << "\n";
-      if (!f) throw Error(o.stats, "cannot write the stats file");
-    }
-    std::rename(tmp.c_str(), o.stats.c_str());
+    stats = std::make_unique<TempFile>(o.stats, "tmp");
+    const std::string text = j.dump(2) + "\n";
+    stats->write_all(text.data(), text.size());
   }
+  image.finish();
+  if (stats) stats->commit();
   const FrameStats& st = result.stats;
   const std::string crop = s.region.empty() ? std::string() : " crop " + result.region.text();
   if (!o.quiet)
@@ -180,7 +190,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all)")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all; at most 4096)")->capture_default_str();
   cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");

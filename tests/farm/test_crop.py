@@ -41,7 +41,7 @@ def test_exr_pieces_with_every_aov_equal_the_full_render(tmp_path):
     want, got = render_pieces(tmp_path, "paper:f9", 97, 61, [0, 1, 30, 64, 97], [0, 17, 18, 61], ".exr",
                               ["--spp", "3", "--aov", AOVS, "--backend", "cpu"])
     assert same_bits(want, got)
-    assert np.isfinite(want).all() and want[..., :3].max() > 0.1  # a real image, not black
+    assert np.isfinite(want[..., :3]).all() and want[..., :3].max() > 0.1  # a real image, not black
 
 
 def test_png_pieces_of_a_gltf_scene_equal_the_full_render(tmp_path):

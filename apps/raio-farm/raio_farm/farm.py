@@ -5,6 +5,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 import time
 import uuid
 
@@ -73,7 +74,11 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
     tasks = []
     from_checkpoint = 0
     t_run = time.time()
-    pending = {}
+    pending = {}  # future -> (task, submit time)
+    restricted = {}  # future -> the workers it may run on (a retry kept off its last worker)
+    stuck = set()  # restricted futures the watchdog cancelled
+    lock = threading.Lock()
+    stop = threading.Event()
     try:
         for fi, fr in enumerate(frames):
             for ti, rect in enumerate(fr.tiles):
@@ -107,15 +112,35 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
             req = dict(request_base)
             req.update(frame=task.frame, tile=task.tile, crop=rect.crop_arg(), ext=fr.ext, args=fr_args(fr))
             key = "raio-tile-f%d-t%d-%s" % (task.frame, task.tile, uuid.uuid4().hex[:8])
-            prefer = None
+            allowed = None
             if avoid or farm.refused:
-                prefer = [a for a in farm.workers() if a not in avoid and a not in farm.refused] or None
-            # Loose restrictions: preferred workers while any is alive, any worker otherwise
-            # (a restriction to workers that all died would leave the task waiting forever).
-            fut = client.submit(worker_task.render_tile, req, key=key, pure=False, workers=prefer,
-                                allow_other_workers=prefer is not None, retries=0)
-            pending[fut] = (task, time.time())
+                allowed = {a for a in farm.workers() if a not in avoid and a not in farm.refused} or None
+            # A retry goes elsewhere: strictly to the other workers alive now (a loose
+            # preference lets work stealing send it back). Should all of them leave, the
+            # watchdog cancels it and it goes anywhere.
+            fut = client.submit(worker_task.render_tile, req, key=key, pure=False,
+                                workers=sorted(allowed) if allowed else None, allow_other_workers=False, retries=0)
+            with lock:
+                pending[fut] = (task, time.time())
+                if allowed:
+                    restricted[fut] = allowed
             ac.add(fut)
+
+        def watchdog():
+            while not stop.wait(0.5):
+                with lock:
+                    if not restricted:
+                        continue
+                    items = list(restricted.items())
+                try:
+                    alive = set(farm.workers())
+                except Exception:
+                    continue
+                for fut, allowed in items:
+                    if not allowed & alive:
+                        with lock:
+                            stuck.add(fut)
+                        fut.cancel()
 
         def fr_args(fr):
             args = list(request_base["args"])
@@ -125,8 +150,17 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
 
         for task in tasks:
             submit(task)
+        guard = threading.Thread(target=watchdog, name="raio-farm-watchdog", daemon=True)
+        guard.start()
         for fut in ac:
-            task, t_submit = pending.pop(fut)
+            with lock:
+                task, t_submit = pending.pop(fut)
+                restricted.pop(fut, None)
+                was_stuck = fut in stuck
+                stuck.discard(fut)
+            if was_stuck:
+                submit(task)  # every worker it was kept to has gone: anywhere will do
+                continue
             fr = frames[task.frame]
             rect = fr.tiles[task.tile]
             try:
@@ -198,10 +232,13 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
         log["retried"] = retried
         log["run_ms"] = (time.time() - t_run) * 1e3
     except BaseException:
-        for fut in list(pending):
+        with lock:
+            left = list(pending)
+        for fut in left:
             fut.cancel()
         raise
     finally:
+        stop.set()
         shutil.rmtree(tmp, ignore_errors=True)
 
 
