@@ -10,7 +10,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config libvulkan-dev mesa-vulkan
   vulkan-validationlayers glslang-tools glslang-dev spirv-tools libglm-dev libglfw3-dev
   libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev openimageio-tools
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev libcli11-dev libfmt-dev
-  xvfb xauth imagemagick python3-matplotlib)
+  xvfb xauth imagemagick python3-matplotlib
+  python3-distributed python3-dask python3-tqdm python3-numpy python3-openimageio python3-pytest)
 
 install_missing() {
   local missing=()

@@ -12,7 +12,7 @@ import time
 
 from raio_farm import raio_options
 from raio_farm.errors import FarmError, one_line
-from raio_farm.raio_exe import client_version, find_client_raio
+from raio_farm.raio_exe import find_client_raio
 from raio_farm.scene_bundle import bundle_scene
 from raio_farm.tiles import Rect, parse_crop, parse_crop_window
 
@@ -188,6 +188,17 @@ class Preflight:
                      "--stats", os.path.join(self.dir, "scene.json")]
         self.procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
                       for c in (opt_cmd, scene_cmd)]
+        self.raio = raio
+        self.version_proc = subprocess.Popen([raio, "--version"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                             text=True)
+
+    def version(self):
+        """The client raio's version line, which every worker's raio must print too."""
+        out, err = self.version_proc.communicate()
+        line = out.strip().splitlines()[0] if out.strip() else ""
+        if self.version_proc.returncode != 0 or not line:
+            raise FarmError(self.raio, "'--version' failed: %s" % one_line(err or out))
+        return line
 
     def result(self):
         """(width, height, cameras in the scene, raio's warnings and notes on the scene)."""
@@ -203,7 +214,7 @@ class Preflight:
         return scene["image"]["width"], scene["image"]["height"], scene["cameras"], notes
 
     def close(self):
-        for p in self.procs:
+        for p in self.procs + [self.version_proc]:
             if p.poll() is None:
                 p.kill()
                 p.wait()
@@ -234,7 +245,6 @@ def _cameras(opts, count):
 def run(opts):
     t_start = time.time()
     raio = find_client_raio(opts.raio)
-    version = client_version(raio)
     aovs = _aovs(opts)
     ext = check_output(opts.output.replace("{camera}", "0"), aovs)
     if hasattr(opts, "cameras") and opts.cameras == "all" and "{camera}" not in opts.output:
@@ -250,10 +260,16 @@ def run(opts):
 
     preflight = Preflight(raio, opts, args, ext)
     farm = None
-    log = {"version": version, "scene": opts.scene, "scene_bytes": bundle.size()}
+    log = {"scene": opts.scene, "scene_bytes": bundle.size()}
     try:
+        # Dask's import (about a second of CPU) overlaps the preflight's raio processes.
+        from raio_farm.cluster import Farm
+        from raio_farm.farm import make_frames, render_frames
+
         # Every mistake in the options or the scene is found here, before any cluster work.
+        version = preflight.version()
         width, height, ncams, notes = preflight.result()
+        log["version"] = version
         log["preflight_ms"] = preflight.ms
         if opts.crop is not None:
             region = parse_crop(opts.crop, width, height)
@@ -268,10 +284,6 @@ def run(opts):
         if not opts.quiet:
             for n in notes:
                 print(n, file=sys.stderr)
-
-        # Dask is imported only now: it costs about a second.
-        from raio_farm.cluster import Farm
-        from raio_farm.farm import make_frames, render_frames
 
         workers = opts.workers
         if not opts.scheduler and not workers:

@@ -1,0 +1,151 @@
+#!/usr/bin/python3
+"""raio-farm against a single raio render, interleaved in one sitting (run it under
+/work/bin/rbench or on an otherwise idle machine).
+
+For each scene and spp: `raio render --threads T` (the reference), `raio-farm render` on a warm
+LocalCluster of W single-threaded workers (--scheduler) for each tile size, the same with one
+raio process per tile, and `raio-farm --workers W` (the cluster's start-up included). Also the
+scheduler's own cost per task (no-op tasks, and tasks returning tile-sized bytes). Wall times
+are of whole commands; per-task records come from raio-farm's --stats.
+
+  /usr/bin/python3 tools/bench_farm.py --raio build/apps/raio/raio --farm build/apps/raio-farm/raio-farm \\
+      --scene paper:f9 --spp 1,16 --tiles 64,128,256,512,1024 --rounds 3 --json out.json
+"""
+
+import argparse
+import json
+import logging
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def timed(cmd, env=None):
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit("bench_farm: %s failed: %s" % (" ".join(cmd), p.stderr.strip()[-500:]))
+    return wall
+
+
+def scheduler_cost(client, n=2000, payload=0):
+    """ms per task through the scheduler and back to this client, tasks doing nothing."""
+    data = b"x" * payload
+
+    def task(i, d=data):
+        return d
+
+    client.gather([client.submit(task, i, pure=False) for i in range(50)])  # warm
+    t0 = time.perf_counter()
+    client.gather([client.submit(task, i, pure=False) for i in range(n)])
+    return (time.perf_counter() - t0) * 1e3 / n
+
+
+def summarize_tasks(stats):
+    keys = ("startup_ms", "spawn_ms", "load_ms", "prepare_ms", "render_ms", "write_ms", "read_ms", "roundtrip_ms",
+            "task_ms", "queue_ms", "transfer_ms", "stitch_ms", "bytes")
+    out = {}
+    tasks = stats.get("tasks", [])
+    for k in keys:
+        vals = [t[k] for t in tasks if k in t]
+        if vals:
+            out[k] = {"median": statistics.median(vals), "sum": sum(vals), "n": len(vals)}
+    fresh = [t for t in tasks if t.get("fresh_process")]
+    for t in fresh:  # a resident's start-up: its spawn less the scene's load and preparation
+        if "spawn_ms" in t:
+            t["startup_ms"] = t["spawn_ms"] - t["load_ms"] - t["prepare_ms"]
+    vals = [t["startup_ms"] for t in fresh if "startup_ms" in t]
+    if vals:
+        out["startup_ms"] = {"median": statistics.median(vals), "sum": sum(vals), "n": len(vals)}
+    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms"):
+        if k in stats:
+            out[k] = stats[k]
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--raio", required=True)
+    ap.add_argument("--farm", required=True)
+    ap.add_argument("--scene", action="append", required=True)
+    ap.add_argument("--spp", default="1,16")
+    ap.add_argument("--tiles", default="64,128,256,512,1024")
+    ap.add_argument("--size", type=int, default=1024)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--threads", type=int, default=2, help="threads of the reference raio render")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--per-tile", default="256", help="tile sizes also run with --process-per-tile")
+    ap.add_argument("--cold", default="256", help="tile sizes also run with --workers (cluster start-up included)")
+    ap.add_argument("--scheduler-tasks", type=int, default=2000)
+    ap.add_argument("--json", required=True)
+    a = ap.parse_args()
+    spps = [int(x) for x in a.spp.split(",")]
+    tiles = [int(x) for x in a.tiles.split(",")]
+    per_tile = [int(x) for x in a.per_tile.split(",") if x]
+    cold = [int(x) for x in a.cold.split(",") if x]
+
+    from distributed import Client, LocalCluster
+
+    work = tempfile.mkdtemp(prefix="bench-farm-")
+    cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=logging.CRITICAL, local_directory=work)
+    client = Client(cluster)
+    result = {"machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}, "workers": a.workers,
+              "threads": a.threads, "size": a.size, "runs": []}
+    try:
+        result["scheduler_ms_per_task"] = scheduler_cost(client, a.scheduler_tasks)
+        result["scheduler_ms_per_task_200KB"] = scheduler_cost(client, a.scheduler_tasks // 4, 200_000)
+        runs = {}
+        for rnd in range(a.rounds):
+            for scene in a.scene:
+                for spp in spps:
+                    common = [scene, "--width", str(a.size), "--height", str(a.size), "--spp", str(spp),
+                              "--backend", "cpu"]
+                    out = os.path.join(work, "out.exr")
+                    key = (scene, spp, "raio", 0)
+                    runs.setdefault(key, []).append(
+                        {"wall": timed([a.raio, "render", *common, "--threads", str(a.threads), "-q", "-o", out])})
+                    configs = [("farm", t) for t in tiles] + [("farm-per-tile", t) for t in per_tile] + \
+                              [("farm-cold", t) for t in cold]
+                    for kind, t in configs:
+                        st = os.path.join(work, "stats.json")
+                        cmd = [a.farm, "render", *common, "--tile", str(t), "-q", "-o", out, "--stats", st]
+                        cmd += ["--workers", str(a.workers)] if kind == "farm-cold" else ["--scheduler",
+                                                                                         cluster.scheduler_address]
+                        if kind == "farm-per-tile":
+                            cmd.append("--process-per-tile")
+                        wall = timed(cmd)
+                        with open(st) as f:
+                            stats = json.load(f)
+                        runs.setdefault((scene, spp, kind, t), []).append({"wall": wall, "tasks": summarize_tasks(stats)})
+                    print("round %d %s %d spp done" % (rnd, scene, spp), file=sys.stderr, flush=True)
+        for (scene, spp, kind, t), rs in runs.items():
+            walls = [r["wall"] for r in rs]
+            entry = {"scene": scene, "spp": spp, "kind": kind, "tile": t, "walls": walls,
+                     "median_s": statistics.median(walls)}
+            if rs[0].get("tasks"):
+                entry["tasks_last_round"] = rs[-1]["tasks"]
+            result["runs"].append(entry)
+    finally:
+        client.close()
+        cluster.close()
+    ref = {(r["scene"], r["spp"]): r["median_s"] for r in result["runs"] if r["kind"] == "raio"}
+    for r in result["runs"]:
+        r["vs_raio"] = r["median_s"] / ref[(r["scene"], r["spp"])]
+    with open(a.json, "w") as f:
+        json.dump(result, f, indent=2)
+    print("scheduler: %.3f ms/task (no payload), %.3f ms/task (200 KB results)"
+          % (result["scheduler_ms_per_task"], result["scheduler_ms_per_task_200KB"]))
+    print("| scene | spp | command | tile | median s | vs raio |")
+    print("|---|---|---|---|---|---|")
+    for r in result["runs"]:
+        print("| %s | %d | %s | %s | %.3f | %.2f |" % (r["scene"], r["spp"], r["kind"], r["tile"] or "-",
+                                                     r["median_s"], r["vs_raio"]))
+
+
+if __name__ == "__main__":
+    main()
