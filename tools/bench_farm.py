@@ -61,7 +61,7 @@ def summarize_tasks(stats):
     vals = [t["startup_ms"] for t in fresh if "startup_ms" in t]
     if vals:
         out["startup_ms"] = {"median": statistics.median(vals), "sum": sum(vals), "n": len(vals)}
-    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms"):
+    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms", "write_ms"):
         if k in stats:
             out[k] = stats[k]
     return out
@@ -74,7 +74,9 @@ def main():
     ap.add_argument("--scene", action="append", required=True)
     ap.add_argument("--spp", default="1,16")
     ap.add_argument("--tiles", default="64,128,256,512,1024")
-    ap.add_argument("--size", type=int, default=1024)
+    ap.add_argument("--size", type=int, default=1024, help="image width and height")
+    ap.add_argument("--width", type=int, help="image width (overrides --size)")
+    ap.add_argument("--height", type=int, help="image height (overrides --size)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--threads", type=int, default=2, help="threads of the reference raio render")
     ap.add_argument("--rounds", type=int, default=3)
@@ -83,6 +85,7 @@ def main():
     ap.add_argument("--scheduler-tasks", type=int, default=2000)
     ap.add_argument("--json", required=True)
     a = ap.parse_args()
+    width, height = a.width or a.size, a.height or a.size
     spps = [int(x) for x in a.spp.split(",")]
     tiles = [int(x) for x in a.tiles.split(",")]
     per_tile = [int(x) for x in a.per_tile.split(",") if x]
@@ -95,7 +98,7 @@ def main():
                            silence_logs=logging.CRITICAL, local_directory=work)
     client = Client(cluster)
     result = {"machine": {"cpus": os.cpu_count(), "load": os.getloadavg()}, "workers": a.workers,
-              "threads": a.threads, "size": a.size, "runs": []}
+              "threads": a.threads, "width": width, "height": height, "runs": []}
     try:
         result["scheduler_ms_per_task"] = scheduler_cost(client, a.scheduler_tasks)
         result["scheduler_ms_per_task_200KB"] = scheduler_cost(client, a.scheduler_tasks // 4, 200_000)
@@ -103,7 +106,7 @@ def main():
         for rnd in range(a.rounds):
             for scene in a.scene:
                 for spp in spps:
-                    common = [scene, "--width", str(a.size), "--height", str(a.size), "--spp", str(spp),
+                    common = [scene, "--width", str(width), "--height", str(height), "--spp", str(spp),
                               "--backend", "cpu"]
                     out = os.path.join(work, "out.exr")
                     key = (scene, spp, "raio", 0)

@@ -9,8 +9,9 @@ import pytest
 
 
 class Cluster:
-    def __init__(self, address, client, folder):
-        self.address, self.client, self.folder = address, client, folder
+    def __init__(self, local, client, folder):
+        self.local, self.client, self.folder = local, client, folder
+        self.address = local.scheduler_address
 
     def pids(self):
         return self.client.run(os.getpid)
@@ -35,7 +36,7 @@ def cluster(tmp_path_factory):
     for name in ("distributed", "tornado"):
         logging.getLogger(name).setLevel(logging.CRITICAL)
     try:
-        yield Cluster(lc.scheduler_address, client, folder)
+        yield Cluster(lc, client, folder)
     finally:
         client.close()
         lc.close()

@@ -221,3 +221,36 @@ def test_a_worker_with_another_raio_version_is_refused(cluster, tmp_path):
              "-o", tmp_path / "farm.png", "--scheduler", cluster.address)
     assert_one_line_error(p, "worker tcp://", "raio 0.0.9 (git 0123456789ab)", "refused", "two renderer versions")
     assert not (tmp_path / "farm.png").exists()
+
+
+def test_a_worker_joining_mid_frame_is_sent_the_scene(cluster, tmp_path):
+    cluster.wait_for_two()
+    scene = write_scene(str(tmp_path / "scene"))
+    slow = wrapper(tmp_path, "raio-slow", 'sleep 0.3\nexec %s "$@"\n' % RAIO)
+    frame = [scene, "--width", "120", "--height", "80", "--backend", "cpu"]
+    raio(*frame, "-o", tmp_path / "ref.png", "-q")
+    p = subprocess.Popen([FARM, "render", *frame, "--tile", "20", "--process-per-tile", "--worker-raio", slow,
+                          "-o", str(tmp_path / "farm.png"), "--stats", str(tmp_path / "s.json"),
+                          "--scheduler", cluster.address], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        processing_tile(cluster)
+        before = set(cluster.client.scheduler_info()["workers"])
+        cluster.local.scale(3)
+        cluster.client.wait_for_workers(3, timeout=60)
+        (joined,) = set(cluster.client.scheduler_info()["workers"]) - before
+        out, err = p.communicate(timeout=300)
+        assert p.returncode == 0, err
+    finally:
+        if p.poll() is None:
+            p.kill()
+        cluster.local.scale(2)
+        end = time.time() + 60
+        while len(cluster.client.scheduler_info()["workers"]) != 2 and time.time() < end:
+            time.sleep(0.1)
+    assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
+    s = stats_of(tmp_path / "s.json")
+    late = [t for t in s["tasks"] if t["worker"] == joined]
+    assert late, "the worker that joined mid-frame rendered nothing"
+    assert s["scene_sent_late"] == [joined]  # it asked for the scene once, and got it
+    for t in late:  # from its own copy of the scene, sent to it when it asked
+        assert "/raio-farm/scenes/" in t["scene_path"]

@@ -120,8 +120,18 @@ class Farm:
         has = self.client.run(worker_task.has_scene, bundle.hash, workers=workers)
         lacking = sorted(a for a, ok in has.items() if not ok)
         if lacking:
-            self.client.run(worker_task.install_scene, bundle.hash, bundle.files, workers=lacking)
-        return lacking, bundle.size() * len(lacking), (time.time() - t0) * 1e3
+            # The client sends the files once, straight to one worker; every other worker
+            # fetches them from a worker that already holds them (Dask's peer-to-peer
+            # transfers), so the client's link carries one copy, not one per worker.
+            (files,) = self.client.scatter([bundle.files], workers=lacking[:1], direct=True, hash=False)
+            installs = [self.client.submit(worker_task.install_scene, bundle.hash, files, workers=[a],
+                                           allow_other_workers=False, pure=False) for a in lacking]
+            try:
+                self.client.gather(installs)
+            except Exception as e:
+                raise FarmError("scene " + bundle.spec, "cannot install it on the workers: %s" % one_line(e)) from None
+            del files
+        return lacking, bundle.size(), (time.time() - t0) * 1e3
 
     def close_residents(self):
         try:

@@ -203,7 +203,8 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
                 task.refusals += 1
                 if task.refusals > 5:
                     raise FarmError("tile " + rect.text(), "worker %s keeps lacking the scene" % worker)
-                farm.ship_scene(bundle, workers=[worker])
+                sent, _, _ = farm.ship_scene(bundle, workers=[worker])
+                log.setdefault("scene_sent_late", []).extend(sent)
                 submit(task)
                 continue
             if status == "version":
@@ -229,6 +230,7 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
             retried += 1
             submit(task, avoid=(worker,) if worker != "?" else ())
         progress.close()
+        log["write_ms"] = [getattr(fr, "write_ms", 0.0) for fr in frames]
         log["retried"] = retried
         log["run_ms"] = (time.time() - t_run) * 1e3
     except BaseException:
@@ -243,7 +245,9 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
 
 
 def _write_frame(fr):
+    t0 = time.time()
     fr.canvas.write(fr.output)
+    fr.write_ms = (time.time() - t0) * 1e3
     fr.written = True
     fr.canvas.px = None  # a frame's memory goes once it is on disk
 
