@@ -53,7 +53,7 @@ def summarize_tasks(stats):
     for k in keys:
         vals = [t[k] for t in tasks if k in t]
         if vals:
-            out[k] = {"median": statistics.median(vals), "sum": sum(vals), "n": len(vals)}
+            out[k] = {"median": statistics.median(vals), "max": max(vals), "sum": sum(vals), "n": len(vals)}
     fresh = [t for t in tasks if t.get("fresh_process")]
     for t in fresh:  # a resident's start-up: its spawn less the scene's load and preparation
         if "spawn_ms" in t:
@@ -61,7 +61,7 @@ def summarize_tasks(stats):
     vals = [t["startup_ms"] for t in fresh if "startup_ms" in t]
     if vals:
         out["startup_ms"] = {"median": statistics.median(vals), "sum": sum(vals), "n": len(vals)}
-    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms", "write_ms"):
+    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms", "frame_write_ms"):
         if k in stats:
             out[k] = stats[k]
     return out

@@ -230,7 +230,7 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
             retried += 1
             submit(task, avoid=(worker,) if worker != "?" else ())
         progress.close()
-        log["write_ms"] = [getattr(fr, "write_ms", 0.0) for fr in frames]
+        log["frame_write_ms"] = [getattr(fr, "write_ms", 0.0) for fr in frames]
         log["retried"] = retried
         log["run_ms"] = (time.time() - t_run) * 1e3
     except BaseException:
