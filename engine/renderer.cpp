@@ -203,6 +203,7 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   if (!cb.sink) out.image.assign(region.pixels(), glm::vec3(0.0f));
   if (s.aov && !cb.sink) out.aov.assign(region.pixels(), {});
   std::vector<glm::vec3> mean;  // a band's pixels on their way to the sink
+  double sink_ms = 0.0;
 
   const auto t0 = std::chrono::steady_clock::now();
   // A sink gets the frame band by band; the bands are kept small so that the image's memory
@@ -237,14 +238,18 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
     if (cb.sink) {
       mean.resize(band.pixels());
       for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
+      const auto w0 = std::chrono::steady_clock::now();
       cb.sink(at, mean, s.aov ? std::span<const gpu::AovItem>(host.aov) : std::span<const gpu::AovItem>());
+      // The frame time is the render's: what the sink spends (writing the image) is not in it.
+      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
       continue;
     }
     for (std::size_t i = 0; i < band.pixels(); ++i) out.image[at + i] = glm::vec3(host.sums[i]) * inv;
     if (s.aov) std::copy(host.aov.begin(), host.aov.end(), out.aov.begin() + std::ptrdiff_t(at));
   }
   out.stats = frame_stats(runs, region.pixels());
-  out.stats.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.stats.frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - sink_ms;
   return out;
 }
 

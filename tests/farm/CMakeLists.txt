@@ -3,7 +3,13 @@
 # processes; its workers get no PYTHONPATH, so the task code must travel with the tasks.
 set(farm_env "RAIO_EXE=$<TARGET_FILE:raio>" "RAIO_FARM=${CMAKE_BINARY_DIR}/apps/raio-farm/raio-farm"
     "PYTHONDONTWRITEBYTECODE=1")
-foreach(mod test_crop test_farm_errors test_farm)
+# The sanitizer job runs the modules that exercise raio's own code (crops, the crop stream, bad
+# input); the cluster module is Dask's and the timing of killed workers, not raio's memory.
+set(farm_modules test_crop test_farm_errors)
+if(NOT RAIO_SANITIZE)
+  list(APPEND farm_modules test_farm)
+endif()
+foreach(mod ${farm_modules})
   add_test(NAME farm.${mod}
            COMMAND ${RAIO_FARM_PYTHON_RESOLVED} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${mod}.py)
   set(env ${farm_env})
@@ -12,5 +18,7 @@ foreach(mod test_crop test_farm_errors test_farm)
   endif()
   set_tests_properties(farm.${mod} PROPERTIES LABELS farm TIMEOUT 600 ENVIRONMENT "${env}")
 endforeach()
-# The cluster's timing-sensitive cases (a worker killed mid-frame) run alone.
-set_tests_properties(farm.test_farm PROPERTIES RUN_SERIAL TRUE)
+if(TARGET raio AND NOT RAIO_SANITIZE)
+  # The cluster's timing-sensitive cases (a worker killed mid-frame) run alone.
+  set_tests_properties(farm.test_farm PROPERTIES RUN_SERIAL TRUE)
+endif()

@@ -95,3 +95,32 @@ def test_crop_and_crop_window_together_is_an_error(tmp_path):
     p = run([RAIO, "render", "paper:f9", "--crop", "0,0,4,4", "--crop-window", "0,1,0,1", "-o", str(tmp_path / "o.png")])
     assert_one_line_error(p, "not both")
     assert os.listdir(tmp_path) == []
+
+
+def test_crops_from_stdin_render_each_crop_as_the_full_frame_would(tmp_path):
+    # raio-farm's resident workers: one process, the scene loaded once, crop after crop.
+    import json
+    import subprocess
+
+    full = tmp_path / "full.exr"
+    common = ["paper:f9", "--width", "70", "--height", "50", "--spp", "2", "--aov", "depth,primid", "--backend", "cpu"]
+    raio(*common, "-o", full, "-q")
+    want, names, _, _ = read(full)
+    crops = [(0, 0, 70, 50), (3, 4, 40, 9), (69, 49, 70, 50)]
+    lines = ["%d,%d,%d,%d %s" % (*c, tmp_path / ("c%d.exr" % i)) for i, c in enumerate(crops)]
+    lines.insert(1, "0,0,71,1 %s" % (tmp_path / "bad.exr"))  # outside: an error answer, the process goes on
+    lines.insert(2, "nonsense")
+    p = subprocess.run([RAIO, "render", *common, "-q", "--crops-from-stdin"], input="\n".join(lines) + "\n",
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    answers = [json.loads(l) for l in p.stdout.splitlines()]
+    assert answers[0]["ready"] and answers[0]["width"] == 70 and answers[0]["cameras"] == 1
+    assert "outside the 70x50 image" in answers[2]["error"] and "expected" in answers[3]["error"]
+    assert [a.get("crop") for a in answers[1:]] == ["70x50+0+0", None, None, "37x5+3+4", "1x1+69+49"]
+    for i, (x0, y0, x1, y1) in enumerate(crops):
+        px, pnames, data, display = read(tmp_path / ("c%d.exr" % i))
+        assert pnames == names and data == (x0, y0, x1 - x0, y1 - y0) and display == (0, 0, 70, 50)
+        assert same_bits(px, want[y0:y1, x0:x1])
+    assert not (tmp_path / "bad.exr").exists()
+    bad = run([RAIO, "render", "paper:f9", "--crops-from-stdin", "--crop", "0,0,1,1"])
+    assert_one_line_error(bad, "--crops-from-stdin")

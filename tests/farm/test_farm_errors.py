@@ -22,18 +22,15 @@ def test_every_raio_render_option_is_passed_read_or_refused():
     assert names - raio_options.known() == set(), "raio render options raio-farm does not know"
 
 
+# Each case is a whole raio-farm process (about a second): raio's own checks are tested in
+# tests/test_cli*.cpp, so here one of each kind shows the farm passes them on as one line.
 CASES = [
     (["render", "paper:f9", "--bogus"], ["unrecognized arguments: --bogus"]),
     (["render", "paper:f9", "--tile", "0"], ["--tile", "0 is out of range"]),
-    (["render", "paper:f9", "--tile", "x"], ["--tile", "'x' is not an integer"]),
     (["render", "paper:f9", "--tile", "40000"], ["--tile", "out of range"]),
-    (["render", "paper:f9", "--workers", "0"], ["--workers", "0 is out of range"]),
     (["render", "paper:f9", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], ["not allowed with"]),
     (["render", "paper:f9", "--spp", "0"], ["--spp", "0 is out of range"]),
-    (["render", "paper:f9", "--spp", "abc"], ["--spp", "abc"]),
     (["render", "paper:f9", "--width", "0"], ["--width", "out of range"]),
-    (["render", "paper:f9", "--depth", "1000"], ["--depth", "out of range"]),
-    (["render", "paper:f9", "--backend", "quantum"], ["--backend", "quantum"]),
     (["render", "paper:f9", "--aov", "colour", "-o", "{dir}/out.exr"], ["--aov", "colour"]),
     (["render", "paper:f9", "--aov", "depth", "-o", "{dir}/out.png"], ["AOV channels need an .exr"]),
     (["render", "paper:f9", "-o", "{dir}/out.tif"], ["unsupported output format '.tif'"]),
@@ -42,13 +39,11 @@ CASES = [
     (["render", "{dir}/broken.gltf"], ["broken.gltf"]),
     (["render", "{dir}/outside.gltf"], ["outside.gltf", "outside the scene's folder"]),
     (["render", "paper:f9", "--crop", "0,0,600,1"], ["--crop", "outside the 512x512 image"]),
-    (["render", "paper:f9", "--crop", "4,4,2,8"], ["--crop", "empty or reversed"]),
     (["render", "paper:f9", "--crop", "0,0,4,4", "--crop-window", "0,1,0,1"], ["not both"]),
     (["render", "paper:f9", "--crop-window", "0,2,0,1"], ["--crop-window", "outside [0, 1]"]),
     (["render", "paper:f9", "--camera", "3"], ["--camera", "3 is out of range"]),
     (["render", "paper:f9", "--print-graph"], ["--print-graph", "not available"]),
     (["render", "paper:f9", "--allow-external-uris"], ["--allow-external-uris"]),
-    (["render", "paper:f9", "--crops-from-stdin"], ["--crops-from-stdin"]),
     (["frames", "paper:f9", "--cameras", "all", "-o", "{dir}/same.png"], ["'{camera}'"]),
     (["frames", "paper:f9"], ["--cameras"]),
     ([], ["a command is required"]),
