@@ -57,6 +57,15 @@ def test_png_equals_raio_render_for_any_tile_size(cluster, tmp_path, tile, per_t
     assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
 
 
+def copy_of(worker_dir, scene_hash, files):
+    """Whether the worker's cached scene scene_hash holds exactly these {relative path: bytes}."""
+    folder = os.path.join(worker_dir, "raio-farm", "scenes", scene_hash)
+    try:
+        return all(open(os.path.join(folder, rel), "rb").read() == data for rel, data in files.items())
+    except FileNotFoundError:
+        return False
+
+
 def test_gltf_scene_reaches_workers_that_share_no_files(cluster, tmp_path):
     scene = write_scene(str(tmp_path / "client-scene"))
     common = [scene, "--width", "90", "--height", "70", "--camera", "1", "--backend", "cpu"]
@@ -68,10 +77,8 @@ def test_gltf_scene_reaches_workers_that_share_no_files(cluster, tmp_path):
     client_dir = os.path.realpath(tmp_path / "client-scene")
     want = {rel: open(os.path.join(client_dir, rel), "rb").read() for rel in ("scene.gltf", "buffers/geo metry.bin")}
     for addr, d in dirs.items():
-        scenes = os.path.join(d, "raio-farm", "scenes")
-        (h,) = os.listdir(scenes)  # each worker holds its own copy, by content hash
-        for rel, data in want.items():
-            assert open(os.path.join(scenes, h, rel), "rb").read() == data
+        # Each worker holds its own copy, in a folder named by the content hash.
+        assert any(copy_of(d, h, want) for h in os.listdir(os.path.join(d, "raio-farm", "scenes")))
     tasks = stats_of(tmp_path / "s.json")["tasks"]
     assert tasks
     for t in tasks:
@@ -254,3 +261,26 @@ def test_a_worker_joining_mid_frame_is_sent_the_scene(cluster, tmp_path):
     assert s["scene_sent_late"] == [joined]  # it asked for the scene once, and got it
     for t in late:  # from its own copy of the scene, sent to it when it asked
         assert "/raio-farm/scenes/" in t["scene_path"]
+
+
+def test_a_file_given_to_an_option_is_sent_with_the_scene(cluster, tmp_path):
+    # --environment FILE (a raio with image-based environments): the workers get their own copy.
+    if "--environment" not in subprocess.run([RAIO, "render", "--help"], capture_output=True, text=True).stdout:
+        pytest.skip("this raio has no --environment")
+    import numpy as np
+    import OpenImageIO as oiio
+
+    env = tmp_path / "client" / "sky.exr"
+    env.parent.mkdir()
+    px = np.linspace(0.0, 2.0, 16 * 8 * 3, dtype=np.float32).reshape(8, 16, 3)
+    out = oiio.ImageOutput.create(str(env))
+    out.open(str(env), oiio.ImageSpec(16, 8, 3, oiio.FLOAT))
+    out.write_image(px)
+    out.close()
+    common = ["paper:f9", "--width", "48", "--height", "36", "--environment", str(env), "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.exr", "-q")
+    farm_ok(cluster, "render", *common, "--tile", "16", "-o", tmp_path / "farm.exr", "--stats", tmp_path / "s.json")
+    assert_same_image(tmp_path / "ref.exr", tmp_path / "farm.exr")
+    want = {"_options/environment/sky.exr": env.read_bytes()}
+    for addr, d in cluster.local_dirs().items():
+        assert any(copy_of(d, h, want) for h in os.listdir(os.path.join(d, "raio-farm", "scenes")))

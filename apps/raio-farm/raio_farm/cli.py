@@ -75,6 +75,8 @@ def _add_common(p, frames):
         g.add_argument(name, dest="raio" + name.replace("-", "_"), metavar="V")
     for name in raio_options.PASS_FLAG:
         g.add_argument(name, dest="raio" + name.replace("-", "_"), action="store_true")
+    for name in raio_options.PASS_FILE:
+        g.add_argument(name, dest="raio" + name.replace("-", "_"), metavar="FILE")
     g.add_argument("--threads", type=_int_at_least(0),
                    help="threads of each tile's raio (default: the worker host's cores over its task slots)")
     g.add_argument("--aov", action="append", help="EXR channels depth,normal,albedo,primid")
@@ -143,9 +145,14 @@ def check_output(path, aovs):
     return ext
 
 
-def pass_args(opts):
-    """The raio render options every tile gets (not --threads, --camera, --crop: per task)."""
+def pass_args(opts, bundle=None):
+    """The raio render options every tile gets (not --threads, --camera, --crop: per task).
+    With a bundle, files named by options are added to it and named as the worker's copy."""
     args = []
+    for name in raio_options.PASS_FILE:
+        v = getattr(opts, "raio" + name.replace("-", "_"))
+        if v is not None:
+            args += [name, bundle.add_option_file(name, v) if bundle is not None else v]
     for name in raio_options.PASS_VALUE:
         v = getattr(opts, "raio" + name.replace("-", "_"))
         if v is not None:
@@ -256,9 +263,10 @@ def run(opts):
     if opts.stats and not os.path.isdir(os.path.dirname(os.path.abspath(opts.stats))):
         raise FarmError(opts.stats, "folder '%s' does not exist" % os.path.dirname(opts.stats))
     bundle = bundle_scene(opts.scene)
-    args = pass_args(opts)
+    args = pass_args(opts, bundle)  # for the workers
+    local_args = pass_args(opts)  # for the client's own preflight
 
-    preflight = Preflight(raio, opts, args, ext)
+    preflight = Preflight(raio, opts, local_args, ext)
     farm = None
     log = {"scene": opts.scene, "scene_bytes": bundle.size()}
     try:

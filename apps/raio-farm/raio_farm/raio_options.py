@@ -3,9 +3,14 @@ it refuses. tests/farm checks this table against `raio render --help`, so a new 
 cannot slip through unhandled."""
 
 # Given to every tile's raio as they are: raio validates them (in raio-farm's preflight).
+# Options a raio build lacks are refused by that preflight.
 PASS_VALUE = ("--width", "--height", "--spp", "--depth", "--backend", "--cpu-batch", "--device",
-              "--seed", "--intersect", "--accel", "--ambient")
-PASS_FLAG = ("--validation",)
+              "--seed", "--intersect", "--accel", "--ambient", "--background", "--environment-rotation",
+              "--environment-scale", "--exposure", "--tonemap", "--scene")
+PASS_FLAG = ("--validation", "--no-textures")
+# Options naming a file on the client: it is shipped with the scene, and each worker's raio
+# gets the path of the worker's copy.
+PASS_FILE = ("--environment",)
 
 # Read by raio-farm: --threads is per task; --aov also picks the channels stitched; --camera,
 # --crop and --crop-window decide the tiles; -o, --stats and -q are the farm's own.
@@ -23,4 +28,4 @@ HELP_ONLY = ("--help",)
 
 
 def known():
-    return set(PASS_VALUE) | set(PASS_FLAG) | set(FARM_READ) | set(REFUSED) | set(HELP_ONLY)
+    return set(PASS_VALUE) | set(PASS_FLAG) | set(PASS_FILE) | set(FARM_READ) | set(REFUSED) | set(HELP_ONLY)

@@ -13,26 +13,50 @@ from raio_farm.errors import FarmError
 BUILTIN_PREFIXES = ("paper:", "gen:")
 
 
+# Where a file given to an option (--environment FILE) sits inside a bundle, and how a task's
+# arguments name the bundle's folder on the worker.
+EXTRA_DIR = "_options"
+BUNDLE_TOKEN = "@raio-farm-bundle@"
+
+
 class SceneBundle:
     def __init__(self, spec, main=None, files=None):
         self.spec = spec  # what the user named
         self.main = main  # file name of the glTF/GLB inside the bundle; None: built-in
         self.files = files or {}  # relative path -> bytes
-        self.hash = _content_hash(self.files) if main else None
+        self.hash = None
+        self.rehash()
+
+    def rehash(self):
+        self.hash = _content_hash(self.files) if self.files else None
 
     @property
     def builtin(self):
-        return self.main is None
+        """Nothing to send: a built-in or generated scene and no option files."""
+        return not self.files
+
+    def add_option_file(self, flag, path):
+        """Ships the file an option names (--environment FILE); returns the value the task's
+        raio gets, which the worker turns into the path of its copy."""
+        if not os.path.isfile(path):
+            raise FarmError(flag, "%s: file not found" % path)
+        rel = "%s/%s/%s" % (EXTRA_DIR, flag.lstrip("-"), os.path.basename(path))
+        with open(path, "rb") as f:
+            self.files[rel] = f.read()
+        self.rehash()
+        return BUNDLE_TOKEN + "/" + rel
 
     def task_ref(self):
         """How a task names the scene."""
-        return {"spec": self.spec} if self.builtin else {"hash": self.hash, "main": self.main}
+        if self.builtin:
+            return {"spec": self.spec}
+        return {"hash": self.hash, "main": self.main, "spec": self.spec}
 
     def size(self):
         return sum(len(b) for b in self.files.values())
 
     def identity(self):
-        return self.spec if self.builtin else "sha256:" + self.hash
+        return self.spec if self.builtin else "%s sha256:%s" % (self.main or self.spec, self.hash)
 
 
 def _content_hash(files):

@@ -305,10 +305,14 @@ def render_tile(req):
         return dict(base, status="version", message="runs '%s' (%s), the client '%s'" % (version, raio, req["version"]))
 
     scene = req["scene"]
+    args = list(req["args"])
     if "hash" in scene:
         if not has_scene(scene["hash"]):
             return dict(base, status="scene_missing")
-        scene_arg = os.path.join(_scene_dir(scene["hash"]), scene["main"])
+        folder = _scene_dir(scene["hash"])
+        scene_arg = os.path.join(folder, scene["main"]) if scene.get("main") else scene["spec"]
+        # Files named by options (--environment FILE) are in the bundle too.
+        args = [a.replace("@raio-farm-bundle@", folder) for a in args]
     else:
         scene_arg = scene["spec"]
 
@@ -322,8 +326,8 @@ def render_tile(req):
     timing = {"threads": threads}
     try:
         if req.get("resident", True):
-            key = (raio, scene_arg, tuple(req["args"]), threads)
-            cmd = [raio, "render", scene_arg, *req["args"], "--threads", str(threads), "-q", "--crops-from-stdin"]
+            key = (raio, scene_arg, tuple(args), threads)
+            cmd = [raio, "render", scene_arg, *args, "--threads", str(threads), "-q", "--crops-from-stdin"]
             try:
                 resident, fresh = _acquire(key, cmd, work)
             except Exception as e:
@@ -347,7 +351,7 @@ def render_tile(req):
             timing["roundtrip_ms"] = (time.time() - t0) * 1e3
         else:
             stats = out + ".json"
-            cmd = [raio, "render", scene_arg, *req["args"], "--threads", str(threads), "-q",
+            cmd = [raio, "render", scene_arg, *args, "--threads", str(threads), "-q",
                    "--crop", req["crop"], "-o", out, "--stats", stats]
             t0 = time.time()
             p = subprocess.run(cmd, capture_output=True, text=True, cwd=work, preexec_fn=_die_with_parent)
