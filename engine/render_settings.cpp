@@ -1,5 +1,6 @@
 #include "render_settings.h"
 
+#include <cmath>
 #include <string>
 
 #include "error.h"
@@ -21,8 +22,43 @@ void validate(const RenderSettings& s) {
   if (!s.region.empty() && (std::uint64_t(s.region.x) + s.region.w > s.width || std::uint64_t(s.region.y) + s.region.h > s.height))
     throw Error("region", s.region.text() + " lies outside the " + std::to_string(s.width) + "x" +
                               std::to_string(s.height) + " image");
+  auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  if (!finite3(s.background) || s.background.x < 0 || s.background.y < 0 || s.background.z < 0)
+    throw Error("--background", "must be three finite numbers >= 0");
+  if (!finite3(s.ambient) || s.ambient.x < 0 || s.ambient.y < 0 || s.ambient.z < 0)
+    throw Error("--ambient", "must be finite and >= 0 (or 'env')");
+  if (!std::isfinite(s.environment_rotation)) throw Error("--environment-rotation", "must be a finite number of degrees");
+  if (!std::isfinite(s.environment_scale) || s.environment_scale < 0)
+    throw Error("--environment-scale", "must be a finite number >= 0");
+  if (s.ambient_from_environment && s.environment.empty())
+    throw Error("--ambient", "'env' needs --environment FILE");
   if (s.depth > kMaxDepth)
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
+}
+
+IntersectMethod parse_intersect_method(const std::string& t) {
+  if (t == "watertight") return IntersectMethod::watertight;
+  if (t == "mt-epsilon") return IntersectMethod::mt_epsilon;
+  throw Error("--intersect", "unknown method '" + t + "' (watertight, mt-epsilon)");
+}
+
+const char* intersect_method_name(IntersectMethod m) {
+  return m == IntersectMethod::watertight ? "watertight" : "mt-epsilon";
+}
+
+Accel parse_accel(const std::string& t) {
+  if (t == "auto") return Accel::auto_select;
+  if (t == "bvh") return Accel::bvh;
+  if (t == "list") return Accel::list;
+  throw Error("--accel", "unknown acceleration '" + t + "' (auto, bvh, list)");
+}
+
+const char* accel_name(Accel a) {
+  switch (a) {
+    case Accel::list: return "list";
+    case Accel::bvh: return "bvh";
+    default: return "auto";
+  }
 }
 
 void validate_threads(long threads, const char* flag, long min_threads) {

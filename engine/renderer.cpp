@@ -6,6 +6,7 @@
 
 #include "camera_setup.h"
 #include "error.h"
+#include "sky_setup.h"
 #include "tile_scheduler.h"
 
 namespace raio {
@@ -36,6 +37,12 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   job.camera = make_camera(desc, settings.width, settings.height);
   job.prepared = prepare_scene(scene, settings.accel);
   if (settings.accel == Accel::auto_select) job.notes.push_back("acceleration: " + job.prepared.accel_reason);
+  const glm::vec3 env_mean = setup_sky(job.prepared, settings);
+  if (settings.ambient_from_environment) {
+    job.settings.ambient = env_mean;
+    job.notes.push_back("ambient light from the environment's mean: " + std::to_string(env_mean.x) + ", " +
+                        std::to_string(env_mean.y) + ", " + std::to_string(env_mean.z));
+  }
   if (job.prepared.lights.empty() && settings.kind == FrameKind::render) {
     job.prepared.lights.push_back(default_light(scene.bounds, job.camera));
     job.notes.push_back("no lights in the scene: added a default point light");
@@ -62,6 +69,7 @@ gpu::FrameParams frame_params(const RenderJob& job) {
   if (!job.prepared.normals.empty()) fp.flags |= gpu::RAIO_FLAG_HAS_NORMALS;
   if (job.prepared.uses_bvh) fp.flags |= gpu::RAIO_FLAG_USE_BVH;
   if (s.aov) fp.flags |= gpu::RAIO_FLAG_WRITE_AOV;
+  fp.flags |= scene_feature_flags(job.prepared);
   fp.ambient = s.ambient;
   return fp;
 }
@@ -79,6 +87,12 @@ RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels, std::size_t
   o.triangles = job.prepared.triangles.size();
   o.nodes = job.prepared.nodes.size();
   o.materials = job.prepared.materials.size();
+  o.texel_words = job.prepared.textures.words.size();
+  o.texture_refs = job.prepared.textures.refs.size();
+  o.shading_materials = job.prepared.shading_materials.size();
+  o.colors = !job.prepared.colors.empty();
+  o.tangents = !job.prepared.tangents.empty();
+  o.hit_filter = job.prepared.hit_filter;
   return build_frame_graph(o);
 }
 
@@ -109,8 +123,6 @@ std::vector<StageStat> stages_of(const std::vector<PassTime>& passes) {
 }
 
 namespace {
-
-constexpr std::size_t kSinkBandPixels = std::size_t{1} << 20;
 
 std::uint32_t bounce_of(const std::string& pass) {
   auto dot = pass.rfind('.');
@@ -200,22 +212,22 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   out.region = region;
   out.width = region.w;
   out.height = region.h;
-  if (!cb.sink) out.image.assign(region.pixels(), glm::vec3(0.0f));
-  if (s.aov && !cb.sink) out.aov.assign(region.pixels(), {});
-  std::vector<glm::vec3> mean;  // a band's pixels on their way to the sink
-  double sink_ms = 0.0;
+  const bool keep = !cb.sink;
+  if (keep) out.image.assign(region.pixels(), glm::vec3(0.0f));
+  if (keep && s.aov) out.aov.assign(region.pixels(), {});
 
   const auto t0 = std::chrono::steady_clock::now();
-  // A sink gets the frame band by band; the bands are kept small so that the image's memory
-  // grows with a band, not the frame (settings.max_tile_pixels makes them smaller in tests).
+  // A sink takes the image band by band, so the host film (and the band handed over) is kept
+  // to a band's size instead of the frame's.
   std::size_t band_pixels = devices.max_region_pixels(lights);
-  if (cb.sink)
-    band_pixels = std::min(band_pixels, std::max<std::size_t>(region.w, s.max_tile_pixels ? s.max_tile_pixels
-                                                                                          : kSinkBandPixels));
+  if (!keep)
+    band_pixels = std::min(band_pixels, std::max<std::size_t>(region.w, s.max_tile_pixels ? s.max_tile_pixels : kSinkBandPixels));
   const std::vector<PixelRect> bands = bands_of(region, band_pixels);
   std::vector<RenderRun> runs;
-  HostFilm host;
+  HostFilm& host = devices.host_film();
   const float inv = 1.0f / float(s.spp);
+  std::vector<glm::vec3> mean;
+  double sink_ms = 0.0;
   std::size_t done = 0;
   for (const PixelRect& band : bands) {
     host.reset(band, s.aov);
@@ -235,17 +247,17 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
     // The renderer scales by 1/spp as a float multiply (the preview does the same, so its
     // image after N samples is this one bit for bit).
     const std::size_t at = std::size_t(band.y - region.y) * region.w;
-    if (cb.sink) {
-      mean.resize(band.pixels());
-      for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
-      const auto w0 = std::chrono::steady_clock::now();
-      cb.sink(at, mean, s.aov ? std::span<const gpu::AovItem>(host.aov) : std::span<const gpu::AovItem>());
-      // The frame time is the render's: what the sink spends (writing the image) is not in it.
-      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+    if (keep) {
+      for (std::size_t i = 0; i < band.pixels(); ++i) out.image[at + i] = glm::vec3(host.sums[i]) * inv;
+      if (s.aov) std::copy(host.aov.begin(), host.aov.end(), out.aov.begin() + std::ptrdiff_t(at));
       continue;
     }
-    for (std::size_t i = 0; i < band.pixels(); ++i) out.image[at + i] = glm::vec3(host.sums[i]) * inv;
-    if (s.aov) std::copy(host.aov.begin(), host.aov.end(), out.aov.begin() + std::ptrdiff_t(at));
+    mean.resize(band.pixels());
+    for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
+    const auto w0 = std::chrono::steady_clock::now();
+    cb.sink(at, mean, {host.aov.data(), s.aov ? band.pixels() : 0});
+    // The frame time is the render's: what the sink spends (writing the image) is not in it.
+    sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
   }
   out.stats = frame_stats(runs, region.pixels());
   out.stats.frame_ms =

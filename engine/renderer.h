@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,20 +88,20 @@ struct RenderResult {
 // light when the scene has none, builds the acceleration structure.
 RenderJob make_render_job(const Scene& scene, const RenderSettings& settings);
 
-// Receives the finished pixels in order: their mean radiance and (with settings.aov) AOVs,
-// for pixels first_pixel, first_pixel + 1, ... of the region (row-major from its top; a piece
-// need not end on a row).
+// Receives the finished image in order: mean radiance and (with settings.aov) AOVs for pixels
+// first_pixel, first_pixel + 1, ... of the region (row-major from its top), one band of whole
+// rows at a time. With a sink, RenderResult holds no image: memory grows with a band (at most
+// kSinkBandPixels, or settings.max_tile_pixels when set), not with the frame.
 using TileSink = std::function<void(std::size_t first_pixel, std::span<const glm::vec3> radiance,
                                     std::span<const gpu::AovItem> aov)>;
+inline constexpr std::size_t kSinkBandPixels = std::size_t(1) << 20;
 
 struct FrameCallbacks {
   std::function<void(double)> progress;  // fraction done, as tiles and sample chunks finish
   // After the devices started a frame (once per band of a region too big for one film): the
   // graphs they run are scheduler.graph(i) (--print-graph).
   std::function<void(const TileScheduler&)> started;
-  // With a sink, each band of the region goes to it as soon as the band is done and the
-  // RenderResult holds no image: memory grows with a band (a device's film), not the frame.
-  TileSink sink;
+  TileSink sink;  // empty: the image is returned in RenderResult
 };
 
 // Renders settings.region (default: the whole image) over every device of the scheduler at

@@ -6,7 +6,9 @@
 // Balancing (docs/hybrid.md has the measurements behind the default):
 //  - guided: one shared queue; a device takes about half its speed-weighted share of what is
 //    left (at least its minimum tile, at most its preferred one), so tiles shrink towards the
-//    end of the frame and the last ones are small on every device.
+//    end of the frame; a device slower than the fastest stops taking tiles once its next one
+//    would outlast the time all of them together need for what is left, so the last tiles go
+//    to the fast device.
 //  - slabs: Cycles' work balancer: the region is cut into one band per device in proportion
 //    to the speeds measured so far; a device that runs out steals (guided-sized pieces) from
 //    the end of the band with the most work left.
@@ -44,6 +46,10 @@ struct SchedulerOptions {
   // Tests: when nonzero, one thread deals tiles of random sizes to random devices from this
   // seed (the same seed, the same tiles and owners), instead of the devices pulling them.
   std::uint64_t random_deal = 0;
+  // Every device's kernels are ready before the first tile is dealt, instead of a compiling
+  // device sitting out what the others finish first (set with injected faults, so the device
+  // asked to fail is in the frame).
+  bool wait_for_ready = false;
 };
 
 // One render_tiles call, for traces.
@@ -116,6 +122,10 @@ class TileScheduler {
   // Measured speed of device i, pixel-samples per ms (0 before its first tile).
   double rate(std::size_t i) const { return slots_[i].rate; }
 
+  // A host film kept across frames for the caller (the renderer), so a frame of the same size
+  // reuses its memory instead of faulting 16 bytes per pixel in again.
+  HostFilm& host_film() { return film_; }
+
  private:
   struct Slot {
     Backend* backend = nullptr;
@@ -140,6 +150,7 @@ class TileScheduler {
   // The tiling of the last render() since begin() and who holds each tile's sums; empty
   // before the first call.
   std::vector<Owned> owned_;
+  HostFilm film_;
 };
 
 }  // namespace raio

@@ -9,17 +9,22 @@
 // {"ready": true, ...} with the scene's load and preparation times. EOF ends the process.
 #pragma once
 #include <cstdio>
+#include <functional>
 #include <istream>
 #include <string>
 #include <vector>
 
+#include "engine/display_transform.h"
 #include "engine/renderer.h"
 #include "engine/tile_scheduler.h"
 
 namespace raio::app {
 
-// check_validation: throws when Vulkan validation reported messages (--validation).
+// Each crop is streamed into its file as `raio render --crop` writes it (PNG through display,
+// EXR placed in the full frame). check_validation: throws when Vulkan validation reported
+// messages (--validation).
 void serve_crops(RenderJob& job, TileScheduler& devices, const std::vector<std::string>& aovs,
-                 const std::function<void()>& check_validation, std::istream& in, std::FILE* out);
+                 const DisplayTransform& display, const std::function<void()>& check_validation, std::istream& in,
+                 std::FILE* out);
 
 }  // namespace raio::app

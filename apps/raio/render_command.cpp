@@ -1,7 +1,9 @@
 #include "render_command.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -11,6 +13,8 @@
 #include "backend_choice.h"
 #include "crop_option.h"
 #include "crop_stream.h"
+#include "engine/display_transform.h"
+#include "frame_output.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/renderer.h"
@@ -32,8 +36,15 @@ struct RenderOptions {
   std::string stats;
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
+  std::string balance = "guided";
   bool quiet = false;
   bool allow_external_uris = false;
+  std::string ambient;     // grey level, R,G,B or env
+  std::string background;  // R,G,B or a grey level
+  std::string tonemap = "clamp";
+  float exposure = 0.0f;
+  int scene_index = -1;
+  bool no_textures = false;
   std::optional<std::string> crop;         // X0,Y0,X1,Y1
   std::optional<std::string> crop_window;  // FX0,FX1,FY0,FY1
   bool crops_from_stdin = false;
@@ -53,6 +64,36 @@ double ms_since(std::chrono::steady_clock::time_point& t) {
   t = now;
   return ms;
 }
+// "cpu 64% (x86-64, ...), vulkan:0 36% (llvmpipe ...)": each device and its share of the frame.
+std::string device_summary(const FrameStats& s) {
+  std::string out;
+  char buf[64];
+  for (const DeviceStats& d : s.devices) {
+    std::snprintf(buf, sizeof buf, " %.0f%%", 100.0 * d.share);
+    out += (out.empty() ? "" : ", ") + d.id + (d.failed ? " failed" : buf) + " (" + d.device + ")";
+  }
+  return out;
+}
+
+// "v" or "r,g,b": finite numbers, for colour options.
+glm::vec3 parse_color(const std::string& text, const char* flag) {
+  std::vector<float> v;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = text.find(',', at);
+    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    char* end = nullptr;
+    const float f = std::strtof(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f))
+      throw Error(flag, "'" + text + "' is not a number or R,G,B");
+    v.push_back(f);
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (v.size() == 1) return glm::vec3(v[0]);
+  if (v.size() != 3) throw Error(flag, "'" + text + "' must be one number or three (R,G,B)");
+  return glm::vec3(v[0], v[1], v[2]);
+}
 
 std::string stage_summary(const FrameStats& s) {
   std::string out;
@@ -67,21 +108,19 @@ std::string stage_summary(const FrameStats& s) {
 void run(const RenderOptions& o) {
   auto clock = std::chrono::steady_clock::now();
   RenderSettings s = o.settings;
-  if (o.intersect == "watertight")
-    s.method = IntersectMethod::watertight;
-  else if (o.intersect == "mt-epsilon")
-    s.method = IntersectMethod::mt_epsilon;
-  else
-    throw Error("--intersect", "unknown method '" + o.intersect + "' (watertight, mt-epsilon)");
-  if (o.accel == "auto")
-    s.accel = Accel::auto_select;
-  else if (o.accel == "bvh")
-    s.accel = Accel::bvh;
-  else if (o.accel == "list")
-    s.accel = Accel::list;
-  else
-    throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
+  s.method = parse_intersect_method(o.intersect);
+  s.accel = parse_accel(o.accel);
   s.aov = !o.aov.empty();
+  if (o.ambient == "env")
+    s.ambient_from_environment = true;
+  else if (!o.ambient.empty())
+    s.ambient = parse_color(o.ambient, "--ambient");
+  if (!o.background.empty()) s.background = parse_color(o.background, "--background");
+  DisplayTransform display;
+  display.tonemap = parse_tonemap(o.tonemap);
+  if (!std::isfinite(o.exposure) || std::abs(o.exposure) > 64.0f)
+    throw Error("--exposure", "must be a finite number of stops in [-64, 64]");
+  display.exposure = o.exposure;
   validate(s);
   validate_threads(o.backend.threads);
   s.region = crop_region(o, s);
@@ -89,11 +128,15 @@ void run(const RenderOptions& o) {
     throw Error("--crops-from-stdin", "reads its crops and outputs from stdin: drop --crop, --crop-window, --stats "
                                       "and --print-graph");
   // Everything that can fail cheaply fails before the render starts.
-  if (!o.crops_from_stdin) check_output_path(o.output, o.aov);
+  const ImageFormat format = o.crops_from_stdin ? ImageFormat::exr : check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
+  GltfOptions gltf;
+  gltf.allow_external_uris = o.allow_external_uris;
+  gltf.scene = o.scene_index;
+  gltf.textures = !o.no_textures;
   // Where a process's time goes (raio-farm reports it per task): load, prepare, render, write.
   ms_since(clock);
-  Scene scene = load_scene_spec(o.scene, GltfOptions{o.allow_external_uris});
+  Scene scene = load_scene_spec(o.scene, gltf);
   const double load_ms = ms_since(clock);
   if (!o.quiet)
     for (const auto& w : scene.warnings) std::fprintf(stderr, "raio: warning: %s: %s\n", scene.source.c_str(), w.c_str());
@@ -102,15 +145,19 @@ void run(const RenderOptions& o) {
                  scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
   RenderJob job = make_render_job(scene, s);
 
-  BackendChoice choice = choose_backend(o.backend);
+  const SchedulerOptions scheduling = scheduler_options(o.balance);
+  DeviceSet devices = make_devices(o.backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
   if (!o.quiet)
     for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
-  if (!o.quiet && !choice.reason.empty())
-    std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
-  choice.backend->load_scene(job.prepared);
+  if (!o.quiet && !devices.reason.empty()) {
+    std::string names;
+    for (const auto& d : devices.devices) names += (names.empty() ? "" : ",") + d->id();
+    std::fprintf(stderr, "raio: backend %s (%s)\n", names.c_str(), devices.reason.c_str());
+  }
+  for (const auto& d : devices.devices) d->load_scene(job.prepared);  // once per device
   const double prepare_ms = ms_since(clock);
-  TileScheduler devices({choice.backend.get()});
+  TileScheduler scheduler(devices.pointers(), scheduling);
   auto check_validation = [&] {
     if (o.backend.validation && validation_messages() > 0)
       throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
@@ -121,23 +168,19 @@ void run(const RenderOptions& o) {
                                   {"triangles", job.triangles}};
     std::printf("%s\n", ready.dump().c_str());
     std::fflush(stdout);
-    serve_crops(job, devices, o.aov, check_validation, std::cin, stdout);
+    serve_crops(job, scheduler, o.aov, display, check_validation, std::cin, stdout);
     return;
   }
-  // The image is written band by band as the frame finishes (memory grows with a band, not the
-  // frame) into a temporary that only becomes o.output once everything below has worked. A
-  // crop is placed in the full frame (EXR's data window).
-  const PixelRect region = frame_region(s);
-  ImageWriter image(o.output, region.w, region.h, o.aov, {region.x, region.y, s.width, s.height});
-  double write_ms = 0.0;
+  // The image is written band by band as the devices finish them (memory grows with a band,
+  // not the frame) into a temporary that only becomes o.output once everything below has
+  // worked. A crop is placed in the full frame (EXR's data window).
+  FrameOutput image(o.output, format, frame_region(s), s.width, s.height, o.aov, display);
   Progress progress("rendering", !o.quiet);
   FrameCallbacks cb;
-  cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
-    auto t = std::chrono::steady_clock::now();
-    image.write(radiance, aov);
-    write_ms += ms_since(t);
-  };
   cb.progress = [&](double f) { progress.update(f); };
+  cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+    image.write(radiance, aov);
+  };
   bool printed = false;
   cb.started = [&](const TileScheduler& d) {
     // The graphs the devices run, as they were built for the frame (once, not per band).
@@ -150,10 +193,12 @@ void run(const RenderOptions& o) {
     }
     std::cout.flush();
   };
-  RenderResult result = render_frame(job, devices, cb);
+  RenderResult result = render_frame(job, scheduler, cb);
   progress.finish();
+  for (const std::string& w : result.stats.warnings) std::fprintf(stderr, "raio: warning: %s\n", w.c_str());
   check_validation();
 
+  const double write_ms = image.write_ms();
   const double render_ms = ms_since(clock) - write_ms;
   std::unique_ptr<TempFile> stats;
   if (!o.stats.empty()) {
@@ -172,8 +217,8 @@ void run(const RenderOptions& o) {
   const FrameStats& st = result.stats;
   const std::string crop = s.region.empty() ? std::string() : " crop " + result.region.text();
   if (!o.quiet)
-    std::printf("raio: %s (%s) %ux%u%s %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                st.backend.c_str(), st.device.c_str(), s.width, s.height, crop.c_str(), s.spp, job.triangles,
+    std::printf("raio: %s %ux%u%s %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                device_summary(st).c_str(), s.width, s.height, crop.c_str(), s.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
 }
@@ -190,11 +235,17 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all; at most 4096)")->capture_default_str();
-  cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, "The CPU device's threads (0: all; at most 4096; lavapipe's are LP_NUM_THREADS)")
+      ->capture_default_str();
+  cmd->add_option("--backend", o->backend.backend,
+                  "Devices, a comma list: cpu, vulkan, vulkan:INDEX, vulkan:NAME; or all, or auto (every hardware "
+                  "GPU, else the CPU)")
+      ->capture_default_str();
+  cmd->add_option("--balance", o->balance, "How tiles are dealt over devices: guided or slabs (see docs/hybrid.md)")
+      ->capture_default_str();
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
-  cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
+  cmd->add_option("--device", o->backend.device, "The Vulkan device `vulkan` means: index or name (see raio info)");
   cmd->add_flag("--validation", o->backend.validation, "Enable Vulkan validation; fail on any message");
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
@@ -203,8 +254,22 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str();
   cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON");
   cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(',');
-  cmd->add_option("--ambient", o->settings.ambient.x, "Ambient light of the paper's model (grey level)")
-      ->each([o](const std::string&) { o->settings.ambient = glm::vec3(o->settings.ambient.x); });
+  cmd->add_option("--ambient", o->ambient,
+                  "Ambient light of the paper's model: a grey level, R,G,B, or env (the environment's mean)");
+  cmd->add_option("--background", o->background, "Radiance seen where rays miss: R,G,B or a grey level (default 0)");
+  cmd->add_option("--environment", o->settings.environment,
+                  "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss");
+  cmd->add_option("--environment-rotation", o->settings.environment_rotation, "Environment rotation about +Y, degrees")
+      ->capture_default_str();
+  cmd->add_option("--environment-scale", o->settings.environment_scale, "Environment radiance multiplier")
+      ->capture_default_str();
+  cmd->add_option("--exposure", o->exposure, "Exposure in stops (EV) for PNG output; EXR stays linear")
+      ->capture_default_str();
+  cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
+      ->capture_default_str();
+  cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures: materials keep their factors");
+  cmd->add_option("--scene", o->scene_index, "Scene of a multi-scene glTF file (-1: its default scene)")
+      ->capture_default_str();
   cmd->add_option("--print-graph", o->print_graph, "Print the frame graph (text or dot) before rendering")
       ->expected(0, 1)
       ->default_str("text")

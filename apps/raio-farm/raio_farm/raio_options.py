@@ -5,7 +5,7 @@ cannot slip through unhandled."""
 # Given to every tile's raio as they are: raio validates them (in raio-farm's preflight).
 # Options a raio build lacks are refused by that preflight.
 PASS_VALUE = ("--width", "--height", "--spp", "--depth", "--backend", "--cpu-batch", "--device",
-              "--seed", "--intersect", "--accel", "--ambient", "--background", "--environment-rotation",
+              "--balance", "--seed", "--intersect", "--accel", "--ambient", "--background", "--environment-rotation",
               "--environment-scale", "--exposure", "--tonemap", "--scene")
 PASS_FLAG = ("--validation", "--no-textures")
 # Options naming a file on the client: it is shipped with the scene, and each worker's raio
