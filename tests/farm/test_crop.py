@@ -124,3 +124,26 @@ def test_crops_from_stdin_render_each_crop_as_the_full_frame_would(tmp_path):
     assert not (tmp_path / "bad.exr").exists()
     bad = run([RAIO, "render", "paper:f9", "--crops-from-stdin", "--crop", "0,0,1,1"])
     assert_one_line_error(bad, "--crops-from-stdin")
+
+
+def test_png_crops_through_exposure_and_tone_mapping_equal_the_full_render(tmp_path):
+    # The display transform acts on each band of a crop as on the full frame, in raio render
+    # --crop and in the crop stream raio-farm's workers use.
+    import subprocess
+
+    common = ["paper:f9", "--width", "61", "--height", "43", "--spp", "2", "--backend", "cpu"]
+    shown = ["--exposure", "1.5", "--tonemap", "agx"]
+    raio(*common, *shown, "-o", tmp_path / "full.png", "-q")
+    raio(*common, "-o", tmp_path / "plain.png", "-q")
+    want = read(tmp_path / "full.png")[0]
+    assert not same_bits(want, read(tmp_path / "plain.png")[0])  # the transform did something
+    crops = [(0, 0, 61, 20), (0, 20, 33, 43), (33, 20, 61, 43)]
+    raio(*common, *shown, "--crop", "%d,%d,%d,%d" % crops[0], "-o", tmp_path / "c0.png", "-q")
+    lines = ["%d,%d,%d,%d %s" % (*c, tmp_path / ("c%d.png" % i)) for i, c in enumerate(crops) if i]
+    p = subprocess.run([RAIO, "render", *common, *shown, "-q", "--crops-from-stdin"], input="\n".join(lines) + "\n",
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and "error" not in p.stdout, p.stdout + p.stderr
+    got = np.zeros_like(want)
+    for i, (x0, y0, x1, y1) in enumerate(crops):
+        got[y0:y1, x0:x1] = read(tmp_path / ("c%d.png" % i))[0]
+    assert same_bits(want, got)
