@@ -71,6 +71,7 @@ struct ImageWriter::State {
   bool opened = false;
   std::uint64_t next = 0;             // pixels received
   std::uint32_t band_y = 0;           // first row of the band being filled
+  std::uint32_t origin_y = 0;         // the data window's top row (EXR of a crop)
   bool finished = false;
 
   // Unfinished (an exception, a failed render, a throwing constructor): keep nothing on disk.
@@ -124,13 +125,15 @@ struct ImageWriter::State {
   void flush_rows(std::uint32_t rows) {
     const void* data = fmt == ImageFormat::png ? static_cast<const void*>(band_u.data()) : band_f.data();
     const OIIO::TypeDesc type = fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT;
-    if (!out->write_scanlines(int(band_y), int(band_y + rows), 0, type, data)) fail_oiio("write failed");
+    // Scanlines are numbered in the data window's coordinates.
+    const int y = int(origin_y + band_y);
+    if (!out->write_scanlines(y, y + int(rows), 0, type, data)) fail_oiio("write failed");
     band_y += rows;
   }
 };
 
 ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_t height,
-                         const std::vector<std::string>& aovs)
+                         const std::vector<std::string>& aovs, const ImagePlacement& placement)
     : s_(std::make_unique<State>()) {
   State& s = *s_;
   s.path = path;
@@ -159,6 +162,18 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
   } else {
     spec.channelnames = names;
     spec.attribute("oiio:ColorSpace", "Linear");
+    if (placement.full_width) {
+      if (std::uint64_t(placement.x) + width > placement.full_width ||
+          std::uint64_t(placement.y) + height > placement.full_height)
+        throw Error(s.where, "the data window lies outside the display window");
+      spec.x = int(placement.x);
+      spec.y = int(placement.y);
+      spec.full_x = 0;
+      spec.full_y = 0;
+      spec.full_width = int(placement.full_width);
+      spec.full_height = int(placement.full_height);
+      s.origin_y = placement.y;
+    }
   }
   s.band_rows = std::uint32_t(std::clamp<std::size_t>(kBandPixels / std::max<std::uint32_t>(width, 1), 1, height));
   const std::size_t band = std::size_t(s.band_rows) * width * std::size_t(s.channels);
@@ -246,8 +261,10 @@ void ImageWriter::finish() {
   s.finished = true;
 }
 
-void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs) {
-  ImageWriter w(path, r.width, r.height, aovs);
+void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs,
+                 std::uint32_t full_width, std::uint32_t full_height) {
+  const ImagePlacement at{r.region.x, r.region.y, full_width, full_height};
+  ImageWriter w(path, r.width, r.height, aovs, at);
   w.write(r.image, aovs.empty() ? std::span<const gpu::AovItem>() : std::span<const gpu::AovItem>(r.aov));
   w.finish();
 }

@@ -57,3 +57,5 @@ if(RAIO_SANITIZE MATCHES "address|leak")
   target_compile_options(raio_keep_loaded PRIVATE -fno-sanitize=all)
   target_link_options(raio_keep_loaded PRIVATE -fno-sanitize=all)
 endif()
+
+add_subdirectory(farm)

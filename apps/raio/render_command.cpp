@@ -14,7 +14,10 @@
 #include "backend_choice.h"
 #include "cli_main.h"
 #include "completion.h"
+#include "crop_option.h"
+#include "crop_stream.h"
 #include "engine/display_transform.h"
+#include "frame_output.h"
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "engine/render_metadata.h"
@@ -53,6 +56,9 @@ struct RenderOptions {
   float fov = 0.0f;         // degrees, vertical; 0: the camera's
   double time_limit = 0.0;  // seconds; 0: none
   bool height_set = false;  // else it follows --width and the camera's aspect
+  std::optional<std::string> crop;         // X0,Y0,X1,Y1
+  std::optional<std::string> crop_window;  // FX0,FX1,FY0,FY1
+  bool crops_from_stdin = false;
 };
 
 // "v" or "r,g,b": finite numbers, for colour options.
@@ -75,6 +81,21 @@ glm::vec3 parse_color(const std::string& text, const char* flag) {
   return glm::vec3(v[0], v[1], v[2]);
 }
 
+// The crop as the renderer's region (empty: the whole frame).
+PixelRect crop_region(const RenderOptions& o, const RenderSettings& s) {
+  if (o.crop && o.crop_window) throw Error("--crop", "give --crop or --crop-window, not both");
+  if (o.crop) return parse_crop(*o.crop, s.width, s.height);
+  if (o.crop_window) return parse_crop_window(*o.crop_window, s.width, s.height);
+  return {};
+}
+
+// Milliseconds since t, and t moved to now.
+double lap_ms(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
 // "cpu 64% (x86-64, ...), vulkan:0 36% (llvmpipe ...)": each device and its share of the frame.
 std::string device_summary(const FrameStats& s) {
   std::string out;
@@ -103,6 +124,7 @@ std::string stage_summary(const FrameStats& s) {
 }
 
 void run(const RenderOptions& o) {
+  auto clock = std::chrono::steady_clock::now();
   RenderSettings s = o.settings;
   s.method = parse_choice(o.intersect, "--intersect", {"watertight", "mt-epsilon"}, parse_intersect_method);
   s.accel = parse_choice(o.accel, "--accel", {"auto", "bvh", "list"}, parse_accel);
@@ -125,14 +147,17 @@ void run(const RenderOptions& o) {
   BackendRequest backend = o.backend;
   backend.threads = thread_count(o.backend.threads);
   // Everything that can fail cheaply fails before the render starts.
-  const ImageFormat format = check_output_path(o.output, o.aov);
+  const ImageFormat format = o.crops_from_stdin ? ImageFormat::exr : check_output_path(o.output, o.aov);
   if (!o.stats.empty()) check_writable_file(o.stats);
   GltfOptions gltf;
   gltf.allow_external_uris = o.allow_external_uris;
   gltf.scene = o.scene_index;
   gltf.textures = !o.no_textures;
+  // Where a process's time goes (raio-farm reports it per task): load, prepare, render, write.
+  lap_ms(clock);
   const auto t_load = std::chrono::steady_clock::now();
   Scene scene = load_scene_spec(o.scene, gltf);
+  const double load_ms = lap_ms(clock);
   for (const auto& w : scene.warnings) log_warning(scene.source + ": " + w);
   if (scene.dropped_degenerate || scene.dropped_nonfinite)
     log_warning(scene.source + ": dropped " + std::to_string(scene.dropped_degenerate) + " zero-area and " +
@@ -143,6 +168,11 @@ void run(const RenderOptions& o) {
     s.height = height_for_width(scene, s.camera, s.width);
     validate(s);
   }
+  // The crop is known once the height is (it may follow the camera's aspect).
+  s.region = crop_region(o, s);
+  if (o.crops_from_stdin && (!s.region.empty() || !o.stats.empty() || !o.print_graph.empty()))
+    throw UsageError("--crops-from-stdin", "reads its crops and outputs from stdin: drop --crop, --crop-window, --stats "
+                                           "and --print-graph");
   const auto t_job = std::chrono::steady_clock::now();
   RenderJob job = make_render_job(scene, s);
   log_debug("prepared in " + ms_since(t_job) + ": " + (job.prepared.uses_bvh ? "bvh" : "list") + ", " +
@@ -159,29 +189,30 @@ void run(const RenderOptions& o) {
     log_info("backend " + names + " (" + devices.reason + ")");
   }
   for (const auto& d : devices.devices) d->load_scene(job.prepared);  // once per device
+  const double prepare_ms = lap_ms(clock);
   TileScheduler scheduler(devices.pointers(), scheduling);
-  // The image is written band by band as the devices finish them (memory grows with a band,
-  // not the frame) into a temporary that only becomes o.output once everything below has worked.
-  // It is opened with the first band: a frame that fails before (every device lost) leaves no
-  // half-begun file for the image library to complain about.
-  const PixelRect region = frame_region(s);
-  std::optional<ImageWriter> writer;
-  auto image = [&]() -> ImageWriter& {
-    if (!writer) writer.emplace(o.output, region.w, region.h, o.aov);
-    return *writer;
+  auto check_validation = [&] {
+    if (o.backend.validation && validation_messages() > 0)
+      throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
   };
+  if (o.crops_from_stdin) {
+    const nlohmann::json ready = {{"ready", true},          {"load_ms", load_ms},     {"prepare_ms", prepare_ms},
+                                  {"width", s.width},       {"height", s.height},     {"cameras", scene.cameras.size()},
+                                  {"triangles", job.triangles}};
+    std::printf("%s\n", ready.dump().c_str());
+    std::fflush(stdout);
+    serve_crops(job, scheduler, o.aov, display, check_validation, std::cin, stdout);
+    return;
+  }
+  // The image is written band by band as the devices finish them (memory grows with a band,
+  // not the frame) into a temporary that only becomes o.output once everything below has
+  // worked. A crop is placed in the full frame (EXR's data window).
+  FrameOutput image(o.output, format, frame_region(s), s.width, s.height, o.aov, display);
   Progress progress("rendering", log_enabled(LogLevel::info));
   FrameCallbacks cb;
   cb.progress = [&](double f) { progress.update(f); };
   cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
-    // Exposure and tone mapping for 8-bit output; EXR stays linear.
-    if (format != ImageFormat::png || display.identity()) {
-      image().write(radiance, aov);
-      return;
-    }
-    std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
-    apply_display_transform(shown, display);
-    image().write(shown, aov);
+    image.write(radiance, aov);
   };
   bool printed = false;
   cb.started = [&](const TileScheduler& d) {
@@ -201,29 +232,37 @@ void run(const RenderOptions& o) {
   cb.control.stop = &stop_on_signals();
   cb.control.sampled = [&](const FrameStats& sampled) {
     progress.finish();
-    set_render_metadata(image(), job, sampled);
+    set_render_metadata(image.writer(), job, sampled);
   };
   log_debug("rendering: Ctrl-C stops after the sample pass in flight, a second one at once");
   RenderResult result = render_frame(job, scheduler, cb);
   progress.finish();
   for (const std::string& w : result.stats.warnings) log_warning(w);
-  if (backend.validation && validation_messages() > 0)
-    throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
+  check_validation();
 
+  const double write_ms = image.write_ms();
+  const double render_ms = lap_ms(clock) - write_ms;
   std::unique_ptr<TempFile> stats;
   if (!o.stats.empty()) {
+    nlohmann::json j = stats_json(job, result);
+    const PixelRect& r = result.region;
+    j["image"] = {{"width", s.width}, {"height", s.height}};
+    j["crop"] = {{"x0", r.x}, {"y0", r.y}, {"x1", r.x + r.w}, {"y1", r.y + r.h}};
+    j["cameras"] = scene.cameras.size();
+    j["process_ms"] = {{"load", load_ms}, {"prepare", prepare_ms}, {"render", render_ms}, {"write", write_ms}};
     stats = std::make_unique<TempFile>(o.stats, "tmp");
-    const std::string text = stats_json(job, result).dump(2) + "\n";
+    const std::string text = j.dump(2) + "\n";
     stats->write_all(text.data(), text.size());
   }
-  image().finish();
+  image.finish();
   if (stats) stats->commit();
   const FrameStats& st = result.stats;
   for (const auto& pt : st.passes)
     log_debug("pass " + pt.pass + ": " + std::to_string(pt.ms) + " ms, " + std::to_string(pt.items) + " items");
+  const std::string crop = s.region.empty() ? std::string() : " crop " + result.region.text();
   if (log_enabled(LogLevel::info))
-    std::printf("raio: %s %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                device_summary(st).c_str(), result.width, result.height, st.spp, job.triangles,
+    std::printf("raio: %s %ux%u%s %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                device_summary(st).c_str(), s.width, s.height, crop.c_str(), st.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
   if (st.stopped == "time limit")
@@ -304,6 +343,13 @@ void add_render_command(CLI::App& app) {
                        ->default_str("text")
                        ->check(CLI::IsMember({"text", "dot", ""})),
                    {"text", "dot"});
+  cmd->add_option("--crop", o->crop,
+                  "Render only pixels X0 <= x < X1, Y0 <= y < Y1 of the full frame (same camera and samples)");
+  cmd->add_option("--crop-window", o->crop_window,
+                  "Render only the normalised window FX0,FX1,FY0,FY1 of the frame (pbrt's --cropwindow)");
+  cmd->add_flag("--crops-from-stdin", o->crops_from_stdin,
+                "Load the scene once, then render one crop per stdin line 'X0,Y0,X1,Y1 OUTPUT', answering a JSON "
+                "line each on stdout (raio-farm's resident workers)");
   add_log_options(*cmd);
   cmd->add_flag("--allow-external-uris", o->allow_external_uris,
                 "Let a glTF file's buffer URIs leave its folder (.., absolute paths, file:)");
