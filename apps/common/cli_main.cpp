@@ -1,5 +1,6 @@
 #include "cli_main.h"
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -86,7 +87,10 @@ Located prescan(CLI::App& app, int argc, char** argv) {
   for (; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--") break;
-    if (a.size() < 2 || a[0] != '-' || is_number(a)) continue;  // positional, "-" or a negative value
+    // Positional, "-", or a value opening with a minus sign: a negative number or a list such as
+    // --crop -1,0,4,4 (which the option then refuses, naming itself). No option name starts with a digit.
+    if (a.size() < 2 || a[0] != '-' || is_number(a) || std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.')
+      continue;
     std::string name;
     if (a[1] == '-') {
       name = a.substr(0, a.find('='));

@@ -6,7 +6,7 @@ cannot slip through unhandled."""
 # Options a raio build lacks are refused by that preflight.
 PASS_VALUE = ("--width", "--height", "--spp", "--depth", "--backend", "--cpu-batch", "--device",
               "--balance", "--seed", "--intersect", "--accel", "--ambient", "--background", "--environment-rotation",
-              "--environment-scale", "--exposure", "--tonemap", "--scene")
+              "--environment-scale", "--exposure", "--tonemap", "--scene", "--look-at", "--fov")
 PASS_FLAG = ("--validation", "--no-textures")
 # Options naming a file on the client: it is shipped with the scene, and each worker's raio
 # gets the path of the worker's copy.
@@ -21,6 +21,8 @@ REFUSED = {
     "--print-graph": "not available in raio-farm (run raio render --print-graph)",
     "--crops-from-stdin": "is how raio-farm talks to its workers' raio; not an option of raio-farm",
     "--allow-external-uris": "not available in raio-farm: it ships only the files beside the scene to its workers",
+    "--time-limit": "not available in raio-farm: every tile renders all its samples (lower --spp instead)",
+    "--log-level": "not available in raio-farm: its workers' messages come back in their answers (-q quiets the farm)",
 }
 
 # Options of `raio render --help` that only the command-line parser itself has.
