@@ -29,9 +29,9 @@ bool whole(const PixelRect& r, std::size_t target, std::size_t cap) {
   return r.pixels() <= cap && r.pixels() <= target + target / 4;
 }
 
-}  // namespace
-
-Cut cut_front(const PixelRect& r, std::size_t target, std::size_t cap) {
+// The back cut is the front cut turned about the rectangle's centre: the same shape, from the
+// bottom-right corner.
+Cut cut(const PixelRect& r, std::size_t target, std::size_t cap, bool from_back) {
   target = std::max<std::size_t>(1, std::min(target, cap));
   Cut c;
   if (whole(r, target, cap)) {
@@ -39,26 +39,24 @@ Cut cut_front(const PixelRect& r, std::size_t target, std::size_t cap) {
     return c;
   }
   const Shape s = shape_of(r, target);
-  c.piece = {r.x, r.y, s.cols, s.rows};
-  if (s.cols < r.w) c.rest[0] = {r.x + s.cols, r.y, r.w - s.cols, s.rows};
-  if (s.rows < r.h) c.rest[1] = {r.x, r.y + s.rows, r.w, r.h - s.rows};
-  return c;
-}
-
-Cut cut_back(const PixelRect& r, std::size_t target, std::size_t cap) {
-  target = std::max<std::size_t>(1, std::min(target, cap));
-  Cut c;
-  if (whole(r, target, cap)) {
-    c.piece = r;
+  if (!from_back) {
+    c.piece = {r.x, r.y, s.cols, s.rows};
+    if (s.cols < r.w) c.rest[0] = {r.x + s.cols, r.y, r.w - s.cols, s.rows};
+    if (s.rows < r.h) c.rest[1] = {r.x, r.y + s.rows, r.w, r.h - s.rows};
     return c;
   }
-  const Shape s = shape_of(r, target);
   const std::uint32_t y = r.y + r.h - s.rows;
   c.piece = {r.x + r.w - s.cols, y, s.cols, s.rows};
   if (s.rows < r.h) c.rest[0] = {r.x, r.y, r.w, r.h - s.rows};
   if (s.cols < r.w) c.rest[1] = {r.x, y, r.w - s.cols, s.rows};
   return c;
 }
+
+}  // namespace
+
+Cut cut_front(const PixelRect& r, std::size_t target, std::size_t cap) { return cut(r, target, cap, false); }
+
+Cut cut_back(const PixelRect& r, std::size_t target, std::size_t cap) { return cut(r, target, cap, true); }
 
 void TilePool::push_back(const PixelRect& r) {
   if (r.empty()) return;

@@ -197,29 +197,19 @@ TextureRef raio_texture_ref(uint i) {
   return t;
 }
 
-TriangleUVs raio_uvs(uint i) {
-  TriangleUVs u;
-  u.uv0 = uintBitsToFloat(RAIO_FETCH(uv_texels, 3u * i));
-  u.uv1 = uintBitsToFloat(RAIO_FETCH(uv_texels, 3u * i + 1u));
-  u.uv2 = uintBitsToFloat(RAIO_FETCH(uv_texels, 3u * i + 2u));
-  return u;
-}
-
-TriangleColors raio_colors(uint i) {
-  TriangleColors c;
-  c.c0 = uintBitsToFloat(RAIO_FETCH(color_texels, 3u * i));
-  c.c1 = uintBitsToFloat(RAIO_FETCH(color_texels, 3u * i + 1u));
-  c.c2 = uintBitsToFloat(RAIO_FETCH(color_texels, 3u * i + 2u));
-  return c;
-}
-
-TriangleTangents raio_tangents(uint i) {
-  TriangleTangents t;
-  t.t0 = uintBitsToFloat(RAIO_FETCH(tangent_texels, 3u * i));
-  t.t1 = uintBitsToFloat(RAIO_FETCH(tangent_texels, 3u * i + 1u));
-  t.t2 = uintBitsToFloat(RAIO_FETCH(tangent_texels, 3u * i + 2u));
-  return t;
-}
+// The per-vertex attributes (TriangleUVs, TriangleColors, TriangleTangents) are three float4
+// texels each, one per corner.
+#define RAIO_CORNER_ACCESSOR(T, name, texels, f0, f1, f2)     \
+  T name(uint i) {                                            \
+    T v;                                                      \
+    v.f0 = uintBitsToFloat(RAIO_FETCH(texels, 3u * i));       \
+    v.f1 = uintBitsToFloat(RAIO_FETCH(texels, 3u * i + 1u));  \
+    v.f2 = uintBitsToFloat(RAIO_FETCH(texels, 3u * i + 2u));  \
+    return v;                                                 \
+  }
+RAIO_CORNER_ACCESSOR(TriangleUVs, raio_uvs, uv_texels, uv0, uv1, uv2)
+RAIO_CORNER_ACCESSOR(TriangleColors, raio_colors, color_texels, c0, c1, c2)
+RAIO_CORNER_ACCESSOR(TriangleTangents, raio_tangents, tangent_texels, t0, t1, t2)
 
 #define RAIO_SCENE_PARAMS
 #define RAIO_SCENE_ARGS

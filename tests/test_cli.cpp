@@ -12,21 +12,16 @@
 #include "support/render_helpers.h"
 
 namespace fs = std::filesystem;
+using raio::test::line_count;
 using raio::test::run_raio;
 
 namespace {
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 // Runs a bad command and checks the contract: rc != 0, one line naming `what`, no output.
 void expect_clean_failure(const std::string& args, const fs::path& output, const std::string& what) {
   auto r = run_raio(args);
   EXPECT_NE(r.exit_code, 0) << args;
   EXPECT_LT(r.exit_code, 128) << "crashed: " << args;
-  EXPECT_EQ(lines(r.out), 1) << args << "\n" << r.out;
+  EXPECT_EQ(line_count(r.out), 1) << args << "\n" << r.out;
   EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
   EXPECT_FALSE(fs::exists(output)) << args;
   // No temporary left behind either.

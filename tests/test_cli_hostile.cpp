@@ -22,6 +22,7 @@ extern char** environ;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using raio::test::line_count;
 using raio::test::run_raio;
 
 namespace {
@@ -30,8 +31,6 @@ std::string read_text(const fs::path& p) {
   std::ifstream f(p);
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
-
-int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> out;
@@ -43,7 +42,7 @@ std::vector<std::string> listing(const fs::path& dir) {
 void expect_one_line_failure(const raio::test::CommandResult& r, const std::string& what) {
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_LT(r.exit_code, 128) << "crashed: " << r.out;
-  EXPECT_EQ(lines(r.out), 1) << r.out;
+  EXPECT_EQ(line_count(r.out), 1) << r.out;
   EXPECT_NE(r.out.find(what), std::string::npos) << "wanted '" << what << "' in: " << r.out;
 }
 

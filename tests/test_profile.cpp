@@ -17,6 +17,7 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using raio::test::line_count;
 using raio::test::run_raio;
 
 namespace {
@@ -24,12 +25,6 @@ namespace {
 json read_json(const fs::path& p) {
   std::ifstream f(p);
   return json::parse(f);
-}
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
 }
 
 // Vulkan is required where the build has it: lavapipe is installed on every machine we test on.
@@ -117,7 +112,7 @@ TEST(Profile, EveryStageOfEveryBackend) {
   // CSV: header, then 3 configs x (4 stages + frame).
   std::ifstream cf(c);
   std::string all((std::istreambuf_iterator<char>(cf)), {});
-  EXPECT_EQ(lines(all), 1 + 3 * 5);
+  EXPECT_EQ(line_count(all), 1 + 3 * 5);
   // Trace: per configuration a track of frames and one per device; per run one frame slice; per
   // tile a tile slice on its device's track with one slice per pass of the graph inside it.
   const json tr = read_json(t);
@@ -275,7 +270,7 @@ TEST(Profile, BadInputIsOneLineAndNonZero) {
     auto r = run_raio(args);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_LT(r.exit_code, 128) << "crashed: " << args;
-    EXPECT_EQ(lines(r.out), 1) << args << "\n" << r.out;
+    EXPECT_EQ(line_count(r.out), 1) << args << "\n" << r.out;
     EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
   }
   EXPECT_TRUE(fs::is_empty(dir));

@@ -163,6 +163,15 @@ glm::dvec3 bilinear(const Texture& t, glm::dvec2 uv, int ws, int wt) {
   return out;
 }
 
+// Each of the n x n pixels of the quad o describes shows `sample` (the independent sampler
+// above: nearest or bilinear, with the wrap modes ws, wt) of t at that pixel's uv.
+using Sampler = glm::dvec3 (*)(const Texture&, glm::dvec2, int, int);
+void expect_sampled(const Scene& scene, const Texture& t, const QuadOptions& o, std::uint32_t n, Sampler sample, int ws,
+                    int wt, double tol) {
+  expect_albedo(scene, square(n), [&](std::uint32_t x, std::uint32_t y) { return sample(t, pixel_uv(x, y, n, o), ws, wt); },
+                tol);
+}
+
 }  // namespace
 
 TEST(Textures, NearestReturnsExactlyTheTexelsAfterSrgbDecode) {
@@ -171,8 +180,7 @@ TEST(Textures, NearestReturnsExactlyTheTexelsAfterSrgbDecode) {
   QuadOptions o;
   const Scene scene = load_dir(textured_quad(dir, t, o), dir);
   // 32 pixels over 8 texels: 4 pixel centres per texel, all inside it.
-  expect_albedo(scene, square(32), [&](std::uint32_t x, std::uint32_t y) { return nearest(t, pixel_uv(x, y, 32, o), kRepeat, kRepeat); },
-                1e-6);
+  expect_sampled(scene, t, o, 32, nearest, kRepeat, kRepeat, 1e-6);
 }
 
 TEST(Textures, LinearIsTheBilinearMixOfDecodedTexels) {
@@ -182,8 +190,7 @@ TEST(Textures, LinearIsTheBilinearMixOfDecodedTexels) {
   o.mag = kLinear;
   o.min = kLinear;
   const Scene scene = load_dir(textured_quad(dir, t, o), dir);
-  expect_albedo(scene, square(24), [&](std::uint32_t x, std::uint32_t y) { return bilinear(t, pixel_uv(x, y, 24, o), kRepeat, kRepeat); },
-                2e-6);
+  expect_sampled(scene, t, o, 24, bilinear, kRepeat, kRepeat, 2e-6);
 }
 
 TEST(Textures, EveryWrapModeOutsideZeroOne) {
@@ -199,8 +206,7 @@ TEST(Textures, EveryWrapModeOutsideZeroOne) {
       o.uv_min = {-1.25f, -0.75f};
       o.uv_max = {2.25f, 1.75f};
       const Scene scene = load_dir(textured_quad(dir, t, o), dir);
-      expect_albedo(scene, square(28), [&](std::uint32_t x, std::uint32_t y) { return bilinear(t, pixel_uv(x, y, 28, o), ws, wt); },
-                    2e-5);
+      expect_sampled(scene, t, o, 28, bilinear, ws, wt, 2e-5);
     }
 }
 
@@ -256,8 +262,7 @@ TEST(Textures, MipLevelFollowsTheRayConeFootprint) {
   const double grey = srgb(std::uint8_t(std::lround(linear_to_srgb(0.5) * 255.0)));
   expect_albedo(scene, square(8), [&](std::uint32_t, std::uint32_t) { return glm::dvec3(grey); }, 1e-6);
   // At 32x32 the footprint is one texel: level 0 (magnification), the checkerboard itself.
-  expect_albedo(scene, square(32), [&](std::uint32_t x, std::uint32_t y) { return nearest(t, pixel_uv(x, y, 32, o), kRepeat, kRepeat); },
-                1e-6);
+  expect_sampled(scene, t, o, 32, nearest, kRepeat, kRepeat, 1e-6);
 }
 
 TEST(Textures, TexturedScenesAgreeAcrossBackends) {

@@ -24,14 +24,13 @@ namespace {
 const std::string kView = RAIO_BINARY_DIR "/apps/raio-view/raio-view";
 
 using Cmd = raio::test::CommandResult;
+using raio::test::line_count;
 Cmd sh(const std::string& cmd) { return raio::test::run_command(cmd); }
 
 // 24-bit depth: lavapipe offers no surface format on a 16-bit Xvfb screen.
 Cmd view_in_xvfb(const std::string& args) {
   return sh("timeout 240 xvfb-run -a -s '-screen 0 1280x1024x24' " + kView + " " + args);
 }
-
-int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 // The cross-backend test's tolerance (tests/test_vulkan_cross_backend.cpp), here on the
 // 8-bit sRGB values both PNGs hold: RMSE <= 2e-3 of the peak, <= 0.1% of pixels off by more
@@ -164,7 +163,7 @@ TEST(View, NoDisplayIsOneLineError) {
              shot.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_LT(r.exit_code, 124) << "crashed or hung";
-  EXPECT_EQ(lines(r.out), 1) << r.out;
+  EXPECT_EQ(line_count(r.out), 1) << r.out;
   EXPECT_EQ(r.out.rfind("raio-view: error: no display", 0), 0u) << r.out;
   EXPECT_FALSE(fs::exists(shot));
 }
@@ -191,7 +190,7 @@ TEST(View, BadConfigNamesTheLine) {
     Cmd r = sh("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + kView + " --config " + cfg.string());
     EXPECT_NE(r.exit_code, 0) << c.text;
     EXPECT_LT(r.exit_code, 124) << "crashed or hung";
-    EXPECT_EQ(lines(r.out), 1) << r.out;
+    EXPECT_EQ(line_count(r.out), 1) << r.out;
     const std::string where = cfg.string() + ":" + std::to_string(c.line) + ": ";
     EXPECT_NE(r.out.find("raio-view: error: " + where + c.what), std::string::npos) << r.out;
   }

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 
@@ -23,6 +24,8 @@ std::filesystem::path temp_dir(const std::string& name) {
 }
 
 CommandResult run_raio(const std::string& args) { return run_command(std::string(RAIO_EXE) + " " + args); }
+
+int line_count(const std::string& out) { return int(std::count(out.begin(), out.end(), '\n')); }
 
 CommandResult run_command(const std::string& command) {
   CommandResult r;

@@ -23,5 +23,7 @@ struct CommandResult {
 CommandResult run_command(const std::string& command);
 // Runs `raio <args>` (the built binary) through the shell.
 CommandResult run_raio(const std::string& args);
+// How many lines a command printed: the "one line per error" contract counts them.
+int line_count(const std::string& out);
 
 }  // namespace raio::test
