@@ -32,9 +32,26 @@ foreach(src ${RAIO_TEST_SOURCES})
   if(RAIO_SANITIZE)
     # One process per test program: a sanitized process needs ~0.5 s to start (the dynamic
     # linker resolves every Debian library's symbols against the sanitizer's interceptors),
-    # which, paid per test case, was a third of the sanitizer job.
-    add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES ${props})
+    # which, paid per test case, was a third of the sanitizer job. The programs that run for
+    # minutes under the sanitizers are split into gtest shards, started first (COST), so that
+    # two cores do not wait on one of them at the end.
+    set(shards 1)
+    if(name MATCHES "^test_(bvh|vulkan_cross_backend|hybrid)$")
+      set(shards 3)
+    elseif(name MATCHES "^test_(cli|cli_devices|profile|sample_assets|watertight|cli_conventions)$")
+      set(shards 2)
+    endif()
+    if(shards EQUAL 1)
+      add_test(NAME ${name} COMMAND ${name})
+      set_tests_properties(${name} PROPERTIES ${props})
+    else()
+      math(EXPR last "${shards} - 1")
+      foreach(k RANGE ${last})
+        add_test(NAME ${name}.shard${k} COMMAND ${name})
+        set_tests_properties(${name}.shard${k} PROPERTIES ${props} COST 100
+                             ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${k}")
+      endforeach()
+    endif()
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
   endif()

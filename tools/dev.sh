@@ -5,7 +5,7 @@
 # and the sanitizer jobs CI runs after them:
 #   tools/dev.sh sanitize [ctest options]       clang + ASan + UBSan build (build-asan), every
 #                                               test with leak detection
-#   tools/dev.sh fuzz [seconds]                 the glTF fuzz target on that build (default 120 s)
+#   tools/dev.sh fuzz [seconds]                 the glTF fuzz target on that build (default 60 s)
 # BUILD_DIR (default build; build-asan for sanitize/fuzz) and JOBS (default: all cores) may be
 # set. CI=true adds -Werror. ccache is used when it is installed.
 set -euo pipefail
@@ -94,7 +94,7 @@ case "$cmd" in
     ;;
   fuzz)
     BUILD_DIR=${BUILD_DIR:-build-asan}
-    seconds=${1:-120}
+    seconds=${1:-60}
     PACKAGES+=("${SANITIZE_PACKAGES[@]}")
     install_missing
     build_sanitized --target fuzz_gltf

@@ -16,7 +16,9 @@ foreach(mod ${farm_modules})
   if(mod STREQUAL "test_farm_errors")
     list(APPEND env "PYTHONPATH=${CMAKE_SOURCE_DIR}/apps/raio-farm")  # it reads raio-farm's option table
   endif()
-  set_tests_properties(farm.${mod} PROPERTIES LABELS farm TIMEOUT 600 ENVIRONMENT "${env}")
+  # COST: each module runs for a minute or more; started first, it overlaps the short cases
+  # instead of running alone after them.
+  set_tests_properties(farm.${mod} PROPERTIES LABELS farm TIMEOUT 600 COST 100 ENVIRONMENT "${env}")
 endforeach()
 if(TARGET raio AND NOT RAIO_SANITIZE)
   # The cluster's timing-sensitive cases (a worker killed mid-frame) run alone.
