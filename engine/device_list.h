@@ -1,7 +1,7 @@
 // The --backend device list of raio render, profile and raio-view: a comma list of cpu,
 // vulkan (the default Vulkan device, or --device's), vulkan:INDEX, vulkan:NAME, or alone all
 // (the CPU and every Vulkan device) or auto (every hardware GPU, else the CPU). Syntax only:
-// which Vulkan devices exist is the app's to resolve (apps/raio/backend_choice.h).
+// which Vulkan devices exist is the app's to resolve (apps/common/backend_choice.h).
 #pragma once
 #include <string>
 #include <vector>

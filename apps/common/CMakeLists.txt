@@ -1,6 +1,7 @@
 # What every command-line tool shares: main() with the usage-error conventions, logging by
 # level, "did you mean" suggestions, --version, shell completion, data files beside the
-# executable.
+# executable; the backend choice (--backend LIST -> devices) of raio, raio-view and the Python
+# module.
 file(GLOB RAIO_APP_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(raio_app_common STATIC ${RAIO_APP_COMMON_SOURCES})
 target_include_directories(raio_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

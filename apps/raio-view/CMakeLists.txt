@@ -7,9 +7,8 @@ if(NOT glfw3_FOUND OR NOT TARGET raio_vulkan)
 endif()
 
 file(GLOB RAIO_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# The backend choice is raio's own (same flags, same reasons): compile it in rather than copy it.
-add_executable(raio-view ${RAIO_VIEW_SOURCES} ${CMAKE_SOURCE_DIR}/apps/raio/backend_choice.cpp)
-target_include_directories(raio-view PRIVATE ${CMAKE_SOURCE_DIR}/apps/raio ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(raio-view ${RAIO_VIEW_SOURCES})
+target_include_directories(raio-view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raio-view PRIVATE raio_app_common raio_engine raio_cpu raio_vulkan raio_scenes glfw CLI11::CLI11)
 target_compile_definitions(raio-view PRIVATE RAIO_HAS_VULKAN=1 RAIO_VERSION="${PROJECT_VERSION}")
 raio_app_docs(raio-view NO_COMMANDS DESCRIPTION "interactive progressive preview of a scene (CPU or Vulkan backend)")
