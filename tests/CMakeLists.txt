@@ -76,3 +76,4 @@ if(RAIO_SANITIZE MATCHES "address|leak")
 endif()
 
 add_subdirectory(farm)
+add_subdirectory(python)

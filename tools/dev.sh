@@ -16,7 +16,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config libvulkan-dev mesa-vulkan
   libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev openimageio-tools
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev libcli11-dev libfmt-dev
   xvfb xauth imagemagick python3-matplotlib libdraco-dev help2man
-  python3-distributed python3-dask python3-tqdm python3-numpy python3-openimageio python3-pytest)
+  python3-distributed python3-dask python3-tqdm python3-numpy python3-openimageio python3-pytest
+  python3-dev python3-pybind11)
 # Only the sanitizer jobs need these (libFuzzer and the sanitizer runtimes come with clang).
 SANITIZE_PACKAGES=(clang-14 libclang-rt-14-dev llvm-14)
 

@@ -1,0 +1,102 @@
+#include "render_request.h"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+#include "engine/camera_override.h"
+#include "engine/error.h"
+#include "engine/renderer.h"
+#include "engine/stats_json.h"
+#include "engine/tile_scheduler.h"
+#include "thread_count.h"
+
+namespace raio::python {
+namespace {
+
+const std::vector<std::string> kAovNames = {"depth", "normal", "albedo", "primid"};
+
+void check_request(const RenderRequest& r) {
+  for (const auto& a : r.aov)
+    if (std::find(kAovNames.begin(), kAovNames.end(), a) == kAovNames.end())
+      throw UsageError("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
+  // The CLI's own check of --time-limit (render_command.cpp), word for word.
+  if (!std::isfinite(r.time_limit) || r.time_limit < 0.0 || r.time_limit > 1e9)
+    throw UsageError("--time-limit", "must be a number of seconds >= 0 (0: none)");
+}
+
+bool wants(const RenderRequest& r, const char* aov) { return std::find(r.aov.begin(), r.aov.end(), aov) != r.aov.end(); }
+
+}  // namespace
+
+Rendered render_scene(const Scene& scene, const RenderRequest& request, const std::atomic<bool>& stop) {
+  // Validation messages are counted process-wide (the layer's messenger); this render's are
+  // the difference, device creation included.
+  const std::size_t messages_before = app::validation_messages();
+  RenderSettings s = request.settings;
+  s.aov = !request.aov.empty();
+  validate(s);
+  check_request(request);
+  app::BackendRequest backend = request.backend;
+  backend.threads = app::thread_count(request.backend.threads);
+  if (!request.height_set) {
+    s.height = height_for_width(scene, s.camera, s.width);
+    validate(s);
+  }
+  RenderJob job = make_render_job(scene, s);
+  const SchedulerOptions scheduling = app::scheduler_options(request.balance);
+  app::DeviceSet devices = app::make_devices(backend);
+  for (const auto& d : devices.devices) d->load_scene(job.prepared);
+  TileScheduler scheduler(devices.pointers(), scheduling);
+
+  Rendered out;
+  out.width = s.width;
+  out.height = s.height;
+  const std::size_t pixels = std::size_t(s.width) * s.height;
+  out.beauty.resize(pixels * 3);
+  const bool depth = wants(request, "depth"), normal = wants(request, "normal"), albedo = wants(request, "albedo"),
+             primid = wants(request, "primid");
+  if (depth) out.depth.resize(pixels);
+  if (normal) out.normal.resize(pixels * 3);
+  if (albedo) out.albedo.resize(pixels * 3);
+  if (primid) out.primid.resize(pixels);
+
+  FrameCallbacks cb;
+  // The sink path is the one `raio render` writes its files from: bands of rows in order.
+  cb.sink = [&](std::size_t first, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+    for (std::size_t i = 0; i < radiance.size(); ++i) {
+      const std::size_t p = first + i;
+      for (int k = 0; k < 3; ++k) out.beauty[p * 3 + k] = radiance[i][k];
+      if (aov.empty()) continue;
+      const gpu::AovItem& a = aov[i];
+      if (depth) out.depth[p] = a.depth;
+      for (int k = 0; k < 3; ++k) {
+        if (normal) out.normal[p * 3 + k] = a.normal[k];
+        if (albedo) out.albedo[p * 3 + k] = a.albedo[k];
+      }
+      if (primid) out.primid[p] = a.primid == gpu::RAIO_NO_HIT ? -1 : std::int32_t(a.primid);
+    }
+  };
+  // As in the CLI, the render can always stop (a stop request or a time limit): the same
+  // sample sequence, so the same bits.
+  cb.control.time_limit_s = request.time_limit;
+  cb.control.stop = &stop;
+  RenderResult result = render_frame(job, scheduler, cb);
+  const std::size_t messages = app::validation_messages() - messages_before;
+  // `raio render --validation`'s failure, with its text.
+  if (backend.validation && messages > 0)
+    throw Error("--validation", std::to_string(messages) + " Vulkan validation message(s)");
+
+  out.warnings = result.stats.warnings;
+  nlohmann::json j = stats_json(job, result);
+  j["image"] = {{"width", s.width}, {"height", s.height}};
+  j["cameras"] = scene.cameras.size();
+  j["notes"] = job.notes;
+  j["backend_reason"] = devices.reason;
+  j["validation"] = backend.validation;
+  j["validation_messages"] = messages;
+  out.stats = std::move(j);
+  return out;
+}
+
+}  // namespace raio::python

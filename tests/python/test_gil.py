@@ -1,0 +1,95 @@
+"""The GIL is released while a scene renders (and loads): a second Python thread keeps
+running Python code through the render, measured by the timestamps it records, not assumed
+from a sleep. And Ctrl-C (SIGINT) ends a render early with KeyboardInterrupt."""
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import raio
+
+# Long enough (about a second on one thread) that a held GIL would leave a wide gap.
+SCENE = "gen:sphere:20000"
+RENDER = dict(width=160, height=120, spp=8, backend="cpu", threads=1)
+
+
+class Ticker:
+    """A thread that records time.perf_counter() as fast as the interpreter lets it."""
+
+    def __init__(self):
+        self.ticks = []
+        self.done = threading.Event()
+        self.thread = threading.Thread(target=self.run)
+
+    def run(self):
+        ticks, now = self.ticks, time.perf_counter
+        while not self.done.is_set():
+            ticks.append(now())
+
+    def __enter__(self):
+        self.thread.start()
+        while not self.ticks:  # running before the render starts
+            time.sleep(0.001)
+        return self
+
+    def __exit__(self, *exc):
+        self.done.set()
+        self.thread.join()
+
+    def between(self, t0, t1):
+        return [t for t in self.ticks if t0 <= t <= t1]
+
+
+def test_other_threads_run_while_rendering():
+    scene = raio.load(SCENE)
+    with Ticker() as ticker:
+        t0 = time.perf_counter()
+        images, stats = scene.render(**RENDER)
+        t1 = time.perf_counter()
+    duration = t1 - t0
+    assert duration > 0.2, f"render too short to tell ({duration:.3f} s): make RENDER bigger"
+    # Leave out the edges, where the interpreter's switch interval lets the other thread in
+    # even when a call holds the GIL throughout.
+    inner = ticker.between(t0 + 0.1 * duration, t1 - 0.1 * duration)
+    assert len(inner) > 1000, f"{len(inner)} ticks of the other thread in {0.8 * duration:.3f} s of rendering"
+    # Progress throughout the render, not a burst: no gap longer than a third of it.
+    gaps = [b - a for a, b in zip(inner, inner[1:])]
+    assert max(gaps) < duration / 3, f"the other thread stalled {max(gaps):.3f} s of a {duration:.3f} s render"
+    assert stats["frame_ms"] > 0 and images["beauty"].max() > 0
+
+
+def test_other_threads_run_while_loading(tmp_path):
+    """The load of a scene file releases the GIL too (a large glTF takes seconds)."""
+    scene = raio.load(SCENE)
+    assert scene.triangles > 10000
+    with Ticker() as ticker:
+        t0 = time.perf_counter()
+        raio.load(SCENE)
+        t1 = time.perf_counter()
+    inner = ticker.between(t0 + 0.1 * (t1 - t0), t1 - 0.1 * (t1 - t0))
+    if t1 - t0 > 0.05:
+        assert len(inner) > 0
+
+
+@pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals go to the main thread")
+def test_sigint_stops_the_render():
+    """SIGINT mid-render: KeyboardInterrupt after the sample pass in flight, well before the
+    render would end; the scene renders again afterwards."""
+    scene = raio.load(SCENE)
+    t0 = time.perf_counter()
+    full, stats = scene.render(**RENDER)
+    full_s = time.perf_counter() - t0
+    many = dict(RENDER, spp=64)  # eight times the work: ~8 x full_s uninterrupted
+    timer = threading.Timer(full_s / 2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        scene.render(**many)
+    stopped_s = time.perf_counter() - t0
+    timer.join()
+    assert stopped_s < 4 * full_s, f"stopped after {stopped_s:.2f} s; the whole render takes ~{8 * full_s:.2f} s"
+    again, _ = scene.render(**RENDER)
+    assert (again["beauty"] == full["beauty"]).all()
