@@ -36,3 +36,9 @@ if(TARGET raio_vulkan)
 endif()
 set_target_properties(${raio_python_libraries} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(raio_python PRIVATE ${raio_python_libraries} nlohmann_json::nlohmann_json)
+
+# `cmake --install`: into P/lib/pythonX.Y/site-packages (PYTHONPATH names it; a venv or a
+# system prefix may want another place: RAIO_PYTHON_INSTALL_DIR, relative to the prefix).
+set(RAIO_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
+    CACHE STRING "Where cmake --install puts the Python module, relative to the prefix")
+install(TARGETS raio_python LIBRARY DESTINATION ${RAIO_PYTHON_INSTALL_DIR})

@@ -15,6 +15,7 @@
 #include "engine/version.h"
 #include "render_request.h"
 #include "scene_source.h"
+#include "suggest.h"
 
 namespace py = pybind11;
 using namespace raio::python;
@@ -108,8 +109,10 @@ class PyScene {
     s.spp = to_u32(spp, "--spp", 1, raio::kMaxSpp);
     s.depth = to_u32(depth, "--depth", 0, raio::kMaxDepth);
     s.seed = to_u32(seed, "--seed", 0, 0xffffffffLL);
-    s.method = raio::parse_intersect_method(intersect);
-    s.accel = raio::parse_accel(accel);
+    // As raio render parses them, with its "did you mean" suggestion.
+    s.method = raio::app::parse_choice(intersect, "--intersect", {"watertight", "mt-epsilon"},
+                                       raio::parse_intersect_method);
+    s.accel = raio::app::parse_choice(accel, "--accel", {"auto", "bvh", "list"}, raio::parse_accel);
     if (!ambient.is_none()) s.ambient = to_color(ambient, "--ambient");
     if (!background.is_none()) s.background = to_color(background, "--background");
     apply_camera(camera, s);

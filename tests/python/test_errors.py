@@ -68,6 +68,7 @@ BAD_RENDERS = [
     (dict(aov=["depth", "speed"]), ["--aov", "depth,speed", "-o", "{tmp}/x.exr"]),
     (dict(intersect="fast"), ["--intersect", "fast"]),
     (dict(accel="kd"), ["--accel", "kd"]),
+    (dict(accel="bhv"), ["--accel", "bhv"]),  # with a suggestion
     (dict(balance="even"), ["--balance", "even"]),
     (dict(ambient=-1), ["--ambient", "-1"]),
     (dict(background=(0, -1, 0)), ["--background", "0,-1,0"]),

@@ -13,7 +13,7 @@ import raio
 
 # Long enough (about a second on one thread) that a held GIL would leave a wide gap.
 SCENE = "gen:sphere:20000"
-RENDER = dict(width=160, height=120, spp=8, backend="cpu", threads=1)
+RENDER = dict(width=256, height=192, spp=16, backend="cpu", threads=1)
 
 
 class Ticker:
@@ -61,17 +61,19 @@ def test_other_threads_run_while_rendering():
     assert stats["frame_ms"] > 0 and images["beauty"].max() > 0
 
 
-def test_other_threads_run_while_loading(tmp_path):
-    """The load of a scene file releases the GIL too (a large glTF takes seconds)."""
-    scene = raio.load(SCENE)
-    assert scene.triangles > 10000
+def test_other_threads_run_while_loading():
+    """Loading releases the GIL too (a large glTF file takes seconds; a million generated
+    triangles about a tenth of one)."""
     with Ticker() as ticker:
         t0 = time.perf_counter()
-        raio.load(SCENE)
+        scene = raio.load("gen:sphere:1000000")
         t1 = time.perf_counter()
-    inner = ticker.between(t0 + 0.1 * (t1 - t0), t1 - 0.1 * (t1 - t0))
-    if t1 - t0 > 0.05:
-        assert len(inner) > 0
+    duration = t1 - t0
+    assert scene.triangles > 900000 and duration > 0.03, duration
+    inner = ticker.between(t0 + 0.1 * duration, t1 - 0.1 * duration)
+    assert len(inner) > 100, f"{len(inner)} ticks of the other thread in {0.8 * duration:.3f} s of loading"
+    gaps = [b - a for a, b in zip(inner, inner[1:])]
+    assert max(gaps) < duration / 3, f"the other thread stalled {max(gaps):.3f} s of a {duration:.3f} s load"
 
 
 @pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals go to the main thread")
@@ -82,7 +84,7 @@ def test_sigint_stops_the_render():
     t0 = time.perf_counter()
     full, stats = scene.render(**RENDER)
     full_s = time.perf_counter() - t0
-    many = dict(RENDER, spp=64)  # eight times the work: ~8 x full_s uninterrupted
+    many = dict(RENDER, spp=32 * RENDER["spp"])  # ~32 x full_s uninterrupted
     timer = threading.Timer(full_s / 2, lambda: os.kill(os.getpid(), signal.SIGINT))
     t0 = time.perf_counter()
     timer.start()
@@ -90,6 +92,10 @@ def test_sigint_stops_the_render():
         scene.render(**many)
     stopped_s = time.perf_counter() - t0
     timer.join()
-    assert stopped_s < 4 * full_s, f"stopped after {stopped_s:.2f} s; the whole render takes ~{8 * full_s:.2f} s"
+    # The renderer looks at a stop request between calls of about 0.5 s of sample passes
+    # (engine/renderer.cpp), and the module at Ctrl-C every 50 ms: the render ends within a
+    # call and a pass of the signal.
+    bound = full_s / 2 + 0.6 + 2 * full_s / RENDER["spp"] + 0.6
+    assert stopped_s < bound, f"stopped after {stopped_s:.2f} s (bound {bound:.2f}); uninterrupted ~{32 * full_s:.2f} s"
     again, _ = scene.render(**RENDER)
     assert (again["beauty"] == full["beauty"]).all()
