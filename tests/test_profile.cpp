@@ -3,6 +3,7 @@
 // closed forms for the statistics), and bad input giving one error line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -166,6 +167,34 @@ TEST(Profile, DeviceListIsOneConfiguration) {
     if (e["ph"] == "M" && e["name"] == "thread_name") tracks.insert(e["args"]["name"]);
   EXPECT_TRUE(tracks.count("cpu-1t+vulkan: cpu")) << tr.dump();
   EXPECT_TRUE(tracks.count("cpu-1t+vulkan: " + both["devices"][1]["name"].get<std::string>()));
+  // On each device's track a slice per tile, and the passes that rendered it inside it; over
+  // the device tracks the tiles of each measured frame cover its pixels once.
+  std::map<int, std::string> track_name;
+  for (const auto& e : tr["traceEvents"])
+    if (e["ph"] == "M" && e["name"] == "thread_name") track_name[e["tid"].get<int>()] = e["args"]["name"];
+  std::map<int, std::vector<std::pair<double, double>>> tiles_on, passes_on;
+  std::map<int, std::uint64_t> frame_pixels;
+  for (const auto& e : tr["traceEvents"]) {
+    if (e["ph"] != "X" || track_name[e["tid"].get<int>()].rfind("cpu-1t+vulkan: ", 0) != 0) continue;
+    const double t0 = e["ts"].get<double>(), t1 = t0 + e["dur"].get<double>();
+    if (e["cat"] == "tile") {
+      tiles_on[e["tid"].get<int>()].push_back({t0, t1});
+      frame_pixels[e["args"]["frame"].get<int>()] += e["args"]["pixels"].get<std::uint64_t>();
+    } else {
+      passes_on[e["tid"].get<int>()].push_back({t0, t1});
+    }
+  }
+  ASSERT_EQ(frame_pixels.size(), 3u);  // --runs 3
+  for (const auto& [frame, px] : frame_pixels) EXPECT_EQ(px, 64u * 48u) << "frame " << frame;
+  for (const auto& [tid, tiles] : tiles_on) {
+    for (const auto& [a, b] : tiles)
+      EXPECT_TRUE(std::any_of(passes_on[tid].begin(), passes_on[tid].end(),
+                              [&](const auto& q) { return q.first >= a - 1.0 && q.second <= b + 1.0; }))
+          << track_name[tid] << " tile at " << a << " us holds no pass";
+    for (const auto& [a, b] : passes_on[tid])
+      EXPECT_TRUE(std::any_of(tiles.begin(), tiles.end(), [&](const auto& q) { return a >= q.first - 1.0 && b <= q.second + 1.0; }))
+          << track_name[tid] << " pass at " << a << " us lies in no tile";
+  }
 }
 
 TEST(Profile, PaperSuiteCoversF5ToF9OnBothBackends) {
