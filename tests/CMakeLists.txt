@@ -76,3 +76,11 @@ if(RAIO_SANITIZE MATCHES "address|leak")
 endif()
 
 add_subdirectory(farm)
+
+# tools/charts.py on raio profile's JSON (pytest, Debian's Python with matplotlib).
+if(NOT RAIO_SANITIZE AND RAIO_FARM_PYTHON_RESOLVED)
+  add_test(NAME charts.test_charts
+           COMMAND ${RAIO_FARM_PYTHON_RESOLVED} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/charts/test_charts.py)
+  set_tests_properties(charts.test_charts PROPERTIES LABELS charts TIMEOUT 300
+                       ENVIRONMENT "RAIO_EXE=$<TARGET_FILE:raio>;RAIO_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

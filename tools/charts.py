@@ -7,7 +7,8 @@
   stability  failure counts per case, one bar per method and backend
 
 Usage: tools/charts.py RESULT.json -o CHART.png|.svg
-Needs matplotlib (Debian: python3-matplotlib). The caption names the device and the date.
+Needs matplotlib (Debian: python3-matplotlib). The caption names the devices, the date and the
+command that wrote RESULT.json.
 """
 import argparse
 import json
@@ -19,17 +20,47 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def caption(fig, j):
+def command_of(j):
+    """The command that wrote j: raio profile records its argv ("command"); older files get the
+    equivalent command rebuilt from the fields they hold."""
+    if j.get("command"):
+        return j["command"]
+    mode = j["mode"]
+    words = ["raio", "profile"]
+    if mode == "suite":
+        words += ["--suite", j.get("suite", "paper")]
+    elif mode == "stability":
+        words += ["--stability"]
+    else:
+        words += [j.get("scene", "?")] + (["--accuracy"] if mode == "accuracy" else [])
+    for k in ("width", "height", "spp", "runs", "warmup"):
+        if k in j:
+            words += [f"--{k}", str(j[k])]
+    return " ".join(words)
+
+
+def caption(fig, j, bottom=0.12):
     devices = j.get("devices") or {c["label"]: c["device"] for c in j.get("configs", [])}
     lines = [f"{k}: {v}" for k, v in devices.items()]
-    lines.append(f"host: {j.get('host', '?')}; {j.get('date', '?')}; raio profile --{j['mode']}")
+    lines.append(f"host: {j.get('host', '?')}; {j.get('date', '?')}")
+    lines.append(f"$ {command_of(j)}")
     fig.text(0.01, 0.01, "\n".join(lines), fontsize=7, va="bottom", ha="left", color="#444")
-    fig.subplots_adjust(bottom=0.12 + 0.035 * len(lines))
+    fig.subplots_adjust(bottom=bottom + 0.03 * len(lines))
+
+
+def log_ticks(ax, axis="y"):
+    """Enough labelled ticks on a log axis for a reader to read values off it (1, 2, 5 per decade)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator
+    a = ax.yaxis if axis == "y" else ax.xaxis
+    a.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    a.set_minor_locator(LogLocator(base=10, subs=tuple(range(2, 10))))
 
 
 def chart_profile(j):
-    fig, ax = plt.subplots(figsize=(8, 5))
-    labels = [c["label"] for c in j["configs"]]
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    # Device lists ("cpu-2t+vulkan") break after each "+" so that neighbouring labels never meet.
+    labels = [c["label"].replace("+", "+\n") for c in j["configs"]]
     stages = []
     for c in j["configs"]:
         for s in c["stages"]:
@@ -40,15 +71,25 @@ def chart_profile(j):
         vals = [next((s["median_ms"] for s in c["stages"] if s["name"] == st), 0.0) for c in j["configs"]]
         ax.bar(labels, vals, bottom=bottom, label=st)
         bottom = [b + v for b, v in zip(bottom, vals)]
+    # The frame's median is not the sum of the stages' medians (barriers, bookkeeping passes,
+    # read-back, and medians do not add): the rest is a segment of its own, so every bar is as
+    # tall as the frame time written on it.
+    frame = [c["frame"]["median_ms"] for c in j["configs"]]
+    rest = [max(f - b, 0.0) for f, b in zip(frame, bottom)]
+    if any(r > 0 for r in rest):
+        ax.bar(labels, rest, bottom=bottom, label="rest of frame", color="#ccc", hatch="..", edgecolor="#999")
     for i, c in enumerate(j["configs"]):
-        ax.text(i, bottom[i], f"{c['frame']['median_ms']:.2f} ms\n{c['frame']['mrays_per_s']:.1f} Mrays/s",
+        top = max(frame[i], bottom[i])
+        ax.text(i, top, f"{c['frame']['median_ms']:.2f} ms\n{c['frame']['mrays_per_s']:.1f} Mrays/s",
                 ha="center", va="bottom", fontsize=8)
+    ax.set_ylim(0, 1.22 * max(max(frame), max(bottom)))  # room for the labels under the title
     ax.set_ylabel("median time per frame (ms)")
     ax.set_xlabel("backend configuration")
     ax.set_title(f"Per-stage time, {j['scene']} {j['width']}x{j['height']} {j['spp']} spp "
                  f"(median of {j['runs']} runs)")
-    ax.legend(title="stage")
+    ax.legend(title="stage", loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     caption(fig, j)
+    fig.subplots_adjust(right=0.8)
     return fig
 
 
@@ -68,6 +109,7 @@ def chart_suite(j):
         a.set_xticklabels(tests)
         a.set_xlabel("test (F5/F6 fill, F7 ray directions, F8 one triangle, F9 22 triangles)")
     ax.set_yscale("log")
+    log_ticks(ax)
     ax.set_ylabel("median frame time (ms, log scale)")
     ax.set_title("Time per test per processor")
     ax2.axhline(1.0, color="k", lw=0.8)
@@ -75,40 +117,63 @@ def chart_suite(j):
     ax2.set_title("Speed-up")
     ax.legend()
     fig.suptitle(f"The paper's suite (Figure 7 shape), {j['width']}x{j['height']}, median of {j['runs']} runs")
-    caption(fig, j)
+    caption(fig, j, bottom=0.14)
+    fig.subplots_adjust(top=0.86, wspace=0.25)
     return fig
 
 
 def chart_accuracy(j):
-    fig, ax = plt.subplots(figsize=(8, 6))
+    # Small multiples, one panel per backend configuration on shared axes: with every
+    # configuration x accel x method in one panel (12 series on a typical run) markers hide
+    # each other. The Pareto front over all of them is drawn on every panel.
     pts = j["points"]
     floor = max(j["reference"]["noise_rmse"], 1e-6)
-    markers = {"watertight": "o", "mt-epsilon": "x"}
-    colours = {}
-    for p in pts:
-        key = (p["config"], p["accel"], p["method"])
-        colours.setdefault((p["config"], p["accel"]), f"C{len(colours)}")
-    done = set()
-    for p in pts:
-        key = (p["config"], p["accel"], p["method"])
-        lab = f"{p['config']} {p['accel']} {p['method']}" if key not in done else None
-        done.add(key)
-        ax.scatter(p["median_ms"], max(p["rmse"], floor), marker=markers[p["method"]],
-                   color=colours[(p["config"], p["accel"])], label=lab, s=30)
-        ax.annotate(str(p["spp"]), (p["median_ms"], max(p["rmse"], floor)), fontsize=6,
-                    xytext=(3, 3), textcoords="offset points")
+    configs = list(dict.fromkeys(p["config"] for p in pts))
+    series = list(dict.fromkeys((p["accel"], p["method"]) for p in pts))
+    style = {k: (f"C{i}", {"watertight": "o", "mt-epsilon": "x"}.get(k[1], "s")) for i, k in enumerate(series)}
+    ncol = min(len(configs), 3)
+    nrow = (len(configs) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol + 1.8, 3.8 * nrow + 1.2), sharex=True, sharey=True,
+                             squeeze=False)
     front = sorted((p for p in pts if p["pareto"]), key=lambda p: p["median_ms"])
-    ax.plot([p["median_ms"] for p in front], [max(p["rmse"], floor) for p in front], "k--", lw=1,
-            label="Pareto front")
-    ax.axhline(floor, color="grey", lw=0.8, ls=":", label="reference noise")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("median frame time (ms, log scale)")
-    ax.set_ylabel("RMSE against the reference (linear radiance, log scale)")
-    ax.set_title(f"Speed against accuracy: {j['scene']} ({j['triangles']} triangles), "
+    for n, cfg in enumerate(configs):
+        ax = axes[n // ncol][n % ncol]
+        ax.plot([p["median_ms"] for p in front], [max(p["rmse"], floor) for p in front], "k--", lw=1,
+                label="Pareto front (all)")
+        ax.axhline(floor, color="grey", lw=0.8, ls=":", label="reference noise")
+        for key in series:
+            mine = sorted((p for p in pts if p["config"] == cfg and (p["accel"], p["method"]) == key),
+                          key=lambda p: p["spp"])
+            if not mine:
+                continue
+            colour, marker = style[key]
+            xs, ys = [p["median_ms"] for p in mine], [max(p["rmse"], floor) for p in mine]
+            ax.plot(xs, ys, color=colour, lw=0.6, alpha=0.6)
+            ax.scatter(xs, ys, marker=marker, color=colour, s=30, label=f"{key[0]} {key[1]}")
+            for p, x, y in zip(mine, xs, ys):
+                ax.annotate(str(p["spp"]), (x, y), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(cfg, fontsize=10)
+        ax.grid(True, which="major", lw=0.3, alpha=0.5)
+    for n in range(len(configs), nrow * ncol):
+        axes[n // ncol][n % ncol].set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("median frame time (ms, log)")
+    for row in axes:
+        row[0].set_ylabel("RMSE vs reference (log)")
+    handles, labels = {}, []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    fig.legend([handles[lab] for lab in labels], labels, loc="upper left", bbox_to_anchor=(0.83, 0.88), fontsize=8,
+               title="accel, method")
+    fig.suptitle(f"Speed against accuracy: {j['scene']} ({j['triangles']} triangles), "
                  f"{j['width']}x{j['height']}; numbers are spp")
-    ax.legend(fontsize=7)
-    caption(fig, j)
+    caption(fig, j, bottom=0.1)
+    fig.subplots_adjust(right=0.81, top=0.88, wspace=0.08, hspace=0.25)
     return fig
 
 
@@ -141,8 +206,9 @@ def chart_stability(j):
     axes[1].set_xticklabels(cases, rotation=30, ha="right", fontsize=8)
     axes[1].set_xlabel("failure case (no bar: 0 failures)")
     axes[0].set_title(f"Stability: failures per case, {j['width']}x{j['height']} pixels per case")
-    axes[0].legend(fontsize=8)
-    caption(fig, j)
+    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    caption(fig, j, bottom=0.16)
+    fig.subplots_adjust(right=0.84)
     return fig
 
 
