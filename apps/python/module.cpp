@@ -53,7 +53,8 @@ Errors raise raio.Error (a RuntimeError) whose text is the one line raio render 
 "raio: error: " for the same input; raio.UsageError (also a ValueError) for values out of
 range or unknown names, which raio render exits 2 for. e.where names the file or the option.
 Vulkan validation (validation=True) counts the layer's messages in stats["validation_messages"]
-and raises raio.Error on any, as raio render --validation does. Warnings (a scene's unsupported
+(counted process-wide: renders running at once share the count) and raises raio.Error on any,
+as raio render --validation does. Warnings (a scene's unsupported
 features, a device that failed mid-frame while others finished its tiles) are raio.RenderWarning.
 )doc";
 
