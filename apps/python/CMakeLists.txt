@@ -24,7 +24,9 @@ endif()
 set(RAIO_PYTHON_MODULE_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "The Python the module is built for")
 
 file(GLOB RAIO_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-pybind11_add_module(raio_python MODULE ${RAIO_PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimisation of the module (pybind11's default): it relinks the
+# engine's archives under LTO serially, a minute of CI's build for a module that only calls them.
+pybind11_add_module(raio_python MODULE NO_EXTRAS ${RAIO_PYTHON_SOURCES})
 # `import raio`; the target cannot be called raio (the executable is).
 set_target_properties(raio_python PROPERTIES OUTPUT_NAME raio)
 target_include_directories(raio_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
