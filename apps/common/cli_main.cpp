@@ -114,8 +114,25 @@ int fail(int code, const std::string& text) {
 
 }  // namespace
 
+namespace {
+std::string g_command_line;
+
+std::string shell_word(const std::string& w) {
+  const bool plain = !w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                       "0123456789-_.,:/=+@%") == std::string::npos;
+  if (plain) return w;
+  std::string q = "'";
+  for (char ch : w) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+}  // namespace
+
+const std::string& command_line() { return g_command_line; }
+
 int run_cli(CLI::App& app, int argc, char** argv) {
   set_log_program(app.get_name());
+  g_command_line = app.get_name();
+  for (int i = 1; i < argc; ++i) g_command_line += " " + shell_word(argv[i]);
   Located at{&app, app.get_name()};
   try {
     at = prescan(app, argc, argv);

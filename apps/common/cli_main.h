@@ -32,4 +32,8 @@ class ExitStatus : public std::runtime_error {
 // nearest valid name: "raio: error: render: unknown option --samples (did you mean --spp?)".
 int run_cli(CLI::App& app, int argc, char** argv);
 
+// The command run_cli was given, as a shell would take it back (words quoted where needed,
+// the program by its name): result files record it so that a chart can say what made it.
+const std::string& command_line();
+
 }  // namespace raio::app

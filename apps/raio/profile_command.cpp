@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "backend_choice.h"
+#include "cli_main.h"
 #include "completion.h"
 #include "data_files.h"
 #include "log.h"
@@ -56,6 +57,7 @@ nlohmann::json header_json(const std::string& mode, const ProfileOptions& o) {
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M", std::localtime(&now));
   return {{"mode", mode},
+          {"command", command_line()},
           {"date", date},
           {"host", cpu::cpu_description()},
           {"width", o.settings.width},

@@ -22,7 +22,10 @@ def profile_json(tmp_path, args):
     out = tmp_path / "p.json"
     r = subprocess.run([RAIO, "profile", *args.split(), "-q", "--json", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
-    return json.loads(out.read_text())
+    j = json.loads(out.read_text())
+    # The command that wrote it, as run (every word here is shell-plain, so unquoted).
+    assert j["command"] == " ".join(["raio", "profile", *args.split(), "-q", "--json", str(out)])
+    return j
 
 
 def extents(fig, artists):
@@ -59,7 +62,7 @@ def test_profile_bars_are_as_tall_as_the_frame_time_on_them(tmp_path):
         assert label.get_position()[1] == pytest.approx(frame, rel=1e-9, abs=1e-9)
         assert label.get_text().startswith(f"{frame:.2f} ms")
     assert_no_overlap(fig, [ax.title, *labels, *ax.get_xticklabels()])
-    assert "$ raio profile paper:f9" in caption_text(fig)
+    assert f"$ {j['command']}" in caption_text(fig)
 
 
 def test_suite_log_axis_has_labelled_ticks_and_titles_apart(tmp_path):
