@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -23,27 +24,137 @@ std::string lower_ext(const fs::path& p) {
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return e;
 }
+
+// Writers OpenImageIO offers that cannot hold a render, refused by name with the reason.
+// Checked on OpenImageIO 2.4.7: IFF's writer takes no scanlines (its write_scanline fails) and,
+// written whole as tiles, a 37x23 image reads back as other pixels, so it gets no buffered
+// fallback either. Every other writer takes scanlines in bands (tests/test_image_formats.cpp
+// writes each one in bands and whole and compares), so no format needs the image buffered
+// here; WebP, GIF, HEIF, ICO and JPEG 2000 buffer it inside OpenImageIO (they encode at close).
+struct Refused {
+  const char* name;
+  const char* why;
+};
+constexpr Refused kRefused[] = {
+    {"null", "OpenImageIO's null format writes no file"},
+    {"term", "OpenImageIO's term format draws on the terminal, it writes no file"},
+    {"zfile", "a Zfile holds one depth channel, not a colour image"},
+    {"iff", "OpenImageIO's IFF writer does not read back what it was given (small images come back wrong)"},
+};
+
+// The name users know a format by, for messages.
+std::string display_name(const std::string& oiio_name) {
+  static const std::pair<const char*, const char*> names[] = {
+      {"png", "PNG"},   {"jpeg", "JPEG"}, {"tiff", "TIFF"}, {"bmp", "BMP"},   {"targa", "TGA"},
+      {"pnm", "PPM"},   {"webp", "WebP"}, {"gif", "GIF"},   {"heif", "HEIF"}, {"ico", "ICO"},
+      {"fits", "FITS"}, {"sgi", "SGI"},   {"dpx", "DPX"},   {"rla", "RLA"},   {"jpeg2000", "JPEG 2000"},
+      {"hdr", "HDR"},   {"openexr", "EXR"}};
+  for (const auto& [k, v] : names)
+    if (oiio_name == k) return v;
+  return oiio_name;
+}
+
+// OpenImageIO 2.4's PNM writer converts 16-bit samples to 8 bits and then writes those bytes
+// as 16-bit ones (garbage); a fixed one writes a 1x1 image's samples back big-endian. Tested
+// once per process on an in-memory file, so a fixed OpenImageIO gets 16-bit PPM at once.
+bool pnm_writes_16_bits() {
+  static const bool works = [] {
+    auto out = OIIO::ImageOutput::create("probe.ppm");
+    if (!out || !out->supports("ioproxy")) return false;
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput mem(bytes);
+    OIIO::ImageSpec spec(1, 1, 3, OIIO::TypeDesc::UINT16);
+    spec.attribute("oiio:BitsPerSample", 16);
+    const std::uint16_t px[3] = {0x0102, 0x0304, 0x0506};
+    const bool ok = out->set_ioproxy(&mem) && out->open("probe.ppm", spec) &&
+                    out->write_image(OIIO::TypeDesc::UINT16, px) && out->close();
+    out.reset();
+    OIIO::geterror();  // nothing of the probe's stays in the error queue
+    const unsigned char want[6] = {1, 2, 3, 4, 5, 6};
+    return ok && bytes.size() >= 6 && std::equal(want, want + 6, bytes.end() - 6) &&
+           std::string(bytes.begin(), bytes.end()).find("65535") != std::string::npos;
+  }();
+  return works;
+}
+
+// Formats that hold 16 bits per channel, written and read back by tests/test_image_formats.cpp.
+bool holds_16_bits(const std::string& name) {
+  return name == "png" || name == "tiff" || name == "sgi" || name == "dpx" || name == "rla" ||
+         (name == "pnm" && pnm_writes_16_bits());
+}
+
+OIIO::TypeDesc pixel_type(ImageFormat::Pixel p) {
+  switch (p) {
+    case ImageFormat::Pixel::u8: return OIIO::TypeDesc::UINT8;
+    case ImageFormat::Pixel::u16: return OIIO::TypeDesc::UINT16;
+    case ImageFormat::Pixel::f16: return OIIO::TypeDesc::HALF;
+    case ImageFormat::Pixel::f32: break;
+  }
+  return OIIO::TypeDesc::FLOAT;
+}
 }  // namespace
 
 void check_writable_file(const fs::path& path) { probe_folder(path); }
 
-ImageFormat check_output_path(const fs::path& path, const std::vector<std::string>& aovs) {
+void check_output_options(const OutputOptions& o) {
+  if (o.bit_depth != 0 && o.bit_depth != 8 && o.bit_depth != 16 && o.bit_depth != 32)
+    throw UsageError("--bit-depth", std::to_string(o.bit_depth) + " is not 8, 16 or 32");
+  if (!o.exr_type.empty() && o.exr_type != "half" && o.exr_type != "float")
+    throw UsageError("--exr-type", "'" + o.exr_type + "' is not half or float");
+}
+
+ImageFormat check_output_path(const fs::path& path, const std::vector<std::string>& aovs, const OutputOptions& o) {
+  check_output_options(o);
   const std::string where = path.string();
   const std::string ext = lower_ext(path);
-  ImageFormat fmt;
-  if (ext == ".png")
-    fmt = ImageFormat::png;
-  else if (ext == ".exr")
-    fmt = ImageFormat::exr;
-  else
-    throw UsageError(where, "unsupported output format '" + ext + "' (use .png or .exr)");
+  static const char* const kSome = " (.png, .jpg, .tif, .ppm, .bmp, .tga, .webp, .exr, .hdr, ...)";
+  if (ext.empty() || ext == ".") throw UsageError(where, std::string("no extension to choose the image format by") + kSome);
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(where);
+  if (!out) {
+    OIIO::geterror();  // OpenImageIO's own sentence repeats the path; ours is one line
+    throw UsageError(where, "OpenImageIO cannot write '" + ext + "' files" + kSome);
+  }
+  ImageFormat f;
+  f.name = out->format_name();
+  for (const Refused& r : kRefused)
+    if (f.name == r.name) throw UsageError(where, std::string("cannot hold the image: ") + r.why);
+  if (out->supports("procedural")) throw UsageError(where, "cannot hold the image: OpenImageIO writes no file for it");
+  if (f.name == "pnm" && ext != ".ppm" && ext != ".pnm")
+    throw UsageError(where, "'" + ext + "' is a grey-level or bitmap PNM format: use .ppm for a colour image");
+  const std::string kind = display_name(f.name);
+  if (f.exr() || f.name == "hdr") {
+    if (o.bit_depth)
+      throw UsageError("--bit-depth", where + " is " + kind + ", linear radiance" +
+                                          (f.exr() ? " (choose half or float with --exr-type)" : " in RGBE (no bit depth to choose)"));
+    f.linear = true;
+    f.pixel = o.exr_type == "half" && f.exr() ? ImageFormat::Pixel::f16 : ImageFormat::Pixel::f32;
+  } else {
+    f.linear = false;
+    f.pixel = ImageFormat::Pixel::u8;
+    if (o.bit_depth == 16) {
+      if (f.name == "pnm" && !pnm_writes_16_bits())
+        throw UsageError("--bit-depth", "16 bits per channel in " + where + ": OpenImageIO " + OIIO_VERSION_STRING +
+                                            "'s PPM writer truncates them (use .png or .tif)");
+      if (!holds_16_bits(f.name))
+        throw UsageError("--bit-depth", "16 bits per channel in " + where + ": " + kind + " holds 8 (use .png, .tif" +
+                                            (pnm_writes_16_bits() ? ", .ppm" : "") + " or .exr)");
+      f.pixel = ImageFormat::Pixel::u16;
+    } else if (o.bit_depth == 32) {
+      if (f.name != "tiff")
+        throw UsageError("--bit-depth", "32 (linear float) in " + where + ": only TIFF holds it (use .tif or .exr)");
+      f.linear = true;
+      f.pixel = ImageFormat::Pixel::f32;
+    }
+  }
+  if (!o.exr_type.empty() && !f.exr())
+    throw UsageError("--exr-type", where + " is " + kind + ", not EXR");
   for (const auto& a : aovs) {
     if (std::find(kAovNames.begin(), kAovNames.end(), a) == kAovNames.end())
       throw UsageError("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
-    if (fmt != ImageFormat::exr) throw UsageError(where, "AOV channels need an .exr output");
+    if (!f.exr()) throw UsageError("--aov", where + " is " + kind + ": AOV channels need an .exr output");
   }
   check_writable_file(path);
-  return fmt;
+  return f;
 }
 
 unsigned char linear_to_srgb8(float v) {
@@ -53,10 +164,18 @@ unsigned char linear_to_srgb8(float v) {
   return static_cast<unsigned char>(std::lround(s * 255.0f));
 }
 
+std::uint16_t linear_to_srgb16(float v) {
+  if (!(v > 0.0f)) return 0;  // also maps NaN to black
+  if (v >= 1.0f) return 65535;
+  const double d = v;
+  const double s = d <= 0.0031308 ? 12.92 * d : 1.055 * std::pow(d, 1.0 / 2.4) - 0.055;
+  return static_cast<std::uint16_t>(std::lround(s * 65535.0));
+}
+
 struct ImageWriter::State {
   fs::path path;
   std::string where;
-  ImageFormat fmt = ImageFormat::png;
+  ImageFormat fmt;
   std::uint32_t width = 0, height = 0;
   bool albedo = false, normal = false, depth = false, primid = false, aov = false;
   int channels = 3;
@@ -65,13 +184,16 @@ struct ImageWriter::State {
   std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
   std::unique_ptr<OIIO::ImageOutput> out;
   std::uint32_t band_rows = 1;
-  std::vector<float> band_f;          // EXR: band_rows x width x channels
-  std::vector<unsigned char> band_u;  // PNG
-  OIIO::ImageSpec spec;               // opened on the first pixels, so metadata can come first
+  // One band of rows x width x channels, in the type the file holds for display-referred
+  // formats (sRGB-encoded here, so OIIO converts nothing) and as float for linear ones.
+  std::vector<float> band_f;
+  std::vector<std::uint16_t> band_u16;
+  std::vector<unsigned char> band_u8;
+  OIIO::ImageSpec spec;  // opened on the first pixels, so metadata can come first
   bool opened = false;
-  std::uint64_t next = 0;             // pixels received
-  std::uint32_t band_y = 0;           // first row of the band being filled
-  std::uint32_t origin_y = 0;         // the data window's top row (EXR of a crop)
+  std::uint64_t next = 0;      // pixels received
+  std::uint32_t band_y = 0;    // first row of the band being filled
+  std::uint32_t origin_y = 0;  // the data window's top row (EXR of a crop)
   bool finished = false;
 
   // Unfinished (an exception, a failed render, a throwing constructor): keep nothing on disk.
@@ -91,9 +213,14 @@ struct ImageWriter::State {
   }
 
   void put(std::size_t at, const glm::vec3& c, const gpu::AovItem* a) {
-    if (fmt == ImageFormat::png) {
-      unsigned char* p = &band_u[at * 3];
-      for (int k = 0; k < 3; ++k) p[k] = linear_to_srgb8(c[k]);
+    if (!fmt.linear) {
+      if (fmt.pixel == ImageFormat::Pixel::u16) {
+        std::uint16_t* p = &band_u16[at * 3];
+        for (int k = 0; k < 3; ++k) p[k] = linear_to_srgb16(c[k]);
+      } else {
+        unsigned char* p = &band_u8[at * 3];
+        for (int k = 0; k < 3; ++k) p[k] = linear_to_srgb8(c[k]);
+      }
       return;
     }
     float* p = &band_f[at * std::size_t(channels)];
@@ -123,8 +250,15 @@ struct ImageWriter::State {
   }
 
   void flush_rows(std::uint32_t rows) {
-    const void* data = fmt == ImageFormat::png ? static_cast<const void*>(band_u.data()) : band_f.data();
-    const OIIO::TypeDesc type = fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT;
+    const void* data = band_f.data();
+    OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+    if (!fmt.linear && fmt.pixel == ImageFormat::Pixel::u16) {
+      data = band_u16.data();
+      type = OIIO::TypeDesc::UINT16;
+    } else if (!fmt.linear) {
+      data = band_u8.data();
+      type = OIIO::TypeDesc::UINT8;
+    }
     // Scanlines are numbered in the data window's coordinates.
     const int y = int(origin_y + band_y);
     if (!out->write_scanlines(y, y + int(rows), 0, type, data)) fail_oiio("write failed");
@@ -133,12 +267,13 @@ struct ImageWriter::State {
 };
 
 ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_t height,
-                         const std::vector<std::string>& aovs, const ImagePlacement& placement)
+                         const std::vector<std::string>& aovs, const ImagePlacement& placement,
+                         const OutputOptions& options)
     : s_(std::make_unique<State>()) {
   State& s = *s_;
   s.path = path;
   s.where = path.string();
-  s.fmt = check_output_path(path, aovs);
+  s.fmt = check_output_path(path, aovs, options);
   s.width = width;
   s.height = height;
   auto has = [&](const char* a) { return std::find(aovs.begin(), aovs.end(), a) != aovs.end(); };
@@ -154,47 +289,57 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
   if (s.depth) names.push_back("Z");
   if (s.primid) names.push_back("primid");
   s.channels = int(names.size());
-  s.spec = OIIO::ImageSpec(int(width), int(height), s.channels,
-                           s.fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  s.spec = OIIO::ImageSpec(int(width), int(height), s.channels, pixel_type(s.fmt.pixel));
   OIIO::ImageSpec& spec = s.spec;
-  if (s.fmt == ImageFormat::png) {
-    spec.attribute("oiio:ColorSpace", "sRGB");
-  } else {
-    spec.channelnames = names;
-    spec.attribute("oiio:ColorSpace", "Linear");
-    if (placement.full_width) {
-      if (std::uint64_t(placement.x) + width > placement.full_width ||
-          std::uint64_t(placement.y) + height > placement.full_height)
-        throw Error(s.where, "the data window lies outside the display window");
-      spec.x = int(placement.x);
-      spec.y = int(placement.y);
-      spec.full_x = 0;
-      spec.full_y = 0;
-      spec.full_width = int(placement.full_width);
-      spec.full_height = int(placement.full_height);
-      s.origin_y = placement.y;
-    }
+  spec.channelnames = names;
+  spec.attribute("oiio:ColorSpace", s.fmt.linear ? "Linear" : "sRGB");
+  if (s.fmt.pixel == ImageFormat::Pixel::u16) spec.attribute("oiio:BitsPerSample", 16);
+  if (s.fmt.exr() && s.fmt.pixel == ImageFormat::Pixel::f16 && (s.depth || s.primid)) {
+    // Half is for colours (radiance, albedo, normals): depth keeps float's range and
+    // precision, and primid is exact only as float (half holds integers up to 2048).
+    spec.channelformats.assign(std::size_t(s.channels), OIIO::TypeDesc::HALF);
+    for (std::size_t c = 0; c < names.size(); ++c)
+      if (names[c] == "Z" || names[c] == "primid") spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
+  }
+  // Only EXR records where a crop lies (its data window in the display window); the other
+  // formats hold the crop's pixels alone.
+  if (s.fmt.exr() && placement.full_width) {
+    if (std::uint64_t(placement.x) + width > placement.full_width ||
+        std::uint64_t(placement.y) + height > placement.full_height)
+      throw Error(s.where, "the data window lies outside the display window");
+    spec.x = int(placement.x);
+    spec.y = int(placement.y);
+    spec.full_x = 0;
+    spec.full_y = 0;
+    spec.full_width = int(placement.full_width);
+    spec.full_height = int(placement.full_height);
+    s.origin_y = placement.y;
   }
   s.band_rows = std::uint32_t(std::clamp<std::size_t>(kBandPixels / std::max<std::uint32_t>(width, 1), 1, height));
   const std::size_t band = std::size_t(s.band_rows) * width * std::size_t(s.channels);
-  if (s.fmt == ImageFormat::png)
-    s.band_u.resize(band);
-  else
+  if (s.fmt.linear)
     s.band_f.resize(band);
+  else if (s.fmt.pixel == ImageFormat::Pixel::u16)
+    s.band_u16.resize(band);
+  else
+    s.band_u8.resize(band);
 
   // The format comes from the target's extension; the bytes go to our exclusively created
   // temporary through an IOProxy, so OpenImageIO never opens a path (and follows no link).
   s.out = OIIO::ImageOutput::create(s.where);
   if (!s.out) throw Error(s.where, "OpenImageIO cannot write this format: " + OIIO::geterror());
   s.temp = std::make_unique<TempFile>(path, "tmp");
-  if (s.out->supports("ioproxy")) {
+  // OpenImageIO 2.4.7's TIFF writer, given an IOProxy and any attribute, writes a directory
+  // without its ImageLength field (the file does not open); it writes the temporary by name.
+  if (s.out->supports("ioproxy") && s.fmt.name != "tiff") {
     s.file = ::fdopen(s.temp->fd(), "wb");
     if (!s.file) throw Error(s.where, "cannot write the temporary image");
     s.temp->release_fd();  // fclose() closes it now
     s.proxy = std::make_unique<OIIO::Filesystem::IOFile>(s.file, OIIO::Filesystem::IOProxy::Write);
     if (!s.out->set_ioproxy(s.proxy.get())) s.fail_oiio("cannot write through an IOProxy");
   } else {
-    // A writer without IOProxy support opens the temporary itself; it is ours already.
+    // A writer without IOProxy support (FITS, HEIF, ICO, RLA, SGI; TIFF, above) opens the
+    // temporary itself; it is ours already.
     ::close(s.temp->release_fd());
   }
 }
@@ -246,14 +391,23 @@ void ImageWriter::finish() {
                              std::to_string(std::uint64_t(s.width) * s.height) + " pixels)");
   s.open();
   const bool ok = s.out->close();
-  const std::string err = ok ? std::string() : s.out->geterror();
+  // Read even on success: a writer may report an encoding failure only here (see below).
+  const std::string err = s.out->geterror();
   s.out.reset();
   s.proxy.reset();
   const bool closed = !s.file || std::fclose(s.file) == 0;
   s.file = nullptr;
-  if (!ok || !closed) {
+  // Some writers report success for a file they could not encode (JPEG 2000 below its
+  // smallest tile, OpenImageIO 2.4): a file that does not open as the image is no image.
+  bool readable = ok && closed;
+  if (readable) {
+    auto in = OIIO::ImageInput::open(s.temp->path().string());
+    readable = in && in->spec().width == int(s.width) && in->spec().height == int(s.height);
+    if (!in) OIIO::geterror();
+  }
+  if (!readable) {
     s.temp->discard();
-    std::string msg = err.empty() ? "write failed" : err;
+    std::string msg = !err.empty() ? err : ok && closed ? "OpenImageIO wrote a file it cannot read back" : "write failed";
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw Error(s.where, msg);
   }
@@ -262,9 +416,9 @@ void ImageWriter::finish() {
 }
 
 void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs,
-                 std::uint32_t full_width, std::uint32_t full_height) {
+                 std::uint32_t full_width, std::uint32_t full_height, const OutputOptions& options) {
   const ImagePlacement at{r.region.x, r.region.y, full_width, full_height};
-  ImageWriter w(path, r.width, r.height, aovs, at);
+  ImageWriter w(path, r.width, r.height, aovs, at, options);
   w.write(r.image, aovs.empty() ? std::span<const gpu::AovItem>() : std::span<const gpu::AovItem>(r.aov));
   w.finish();
 }
@@ -278,7 +432,7 @@ std::vector<float> read_image_rgb(const fs::path& path, int& width, int& height)
   const int nc = spec.nchannels;
   std::vector<float> all(std::size_t(width) * std::size_t(height) * std::size_t(nc));
   if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data())) throw Error(path.string(), in->geterror());
-  const bool srgb = spec.format == OIIO::TypeDesc::UINT8;
+  const bool srgb = spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
   std::vector<float> rgb(std::size_t(width) * std::size_t(height) * 3);
   for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
     for (int c = 0; c < 3; ++c) {

@@ -1,5 +1,7 @@
-// Image files through OpenImageIO: PNG as sRGB 8-bit, EXR as linear float with optional AOV
-// channels. Written to a TempFile beside the target (engine/temp_file.h) and renamed on
+// Image files through OpenImageIO, any format it writes, chosen by the extension: display-
+// referred formats (PNG, JPEG, TIFF, PPM, BMP, TGA, WebP, ...) hold sRGB-encoded 8- or 16-bit
+// values, linear ones (EXR half or float with optional AOV channels, HDR's RGBE, 32-bit float
+// TIFF) hold radiance. Written to a TempFile beside the target (engine/temp_file.h) and renamed on
 // success, so a failed or interrupted write never leaves a half-written image under the
 // requested name, nor a temporary behind. Written in bands of scanlines as the pixels arrive,
 // so the memory an image costs grows with a band, not with width x height.
@@ -15,19 +17,40 @@
 
 namespace raio {
 
-enum class ImageFormat { png, exr };
+// How an output file holds its pixels: decided by check_output_path from the extension and
+// the OutputOptions.
+struct ImageFormat {
+  enum class Pixel { u8, u16, f16, f32 };
+  std::string name = "openexr";  // OpenImageIO's format name: png, openexr, tiff, jpeg, hdr, ...
+  Pixel pixel = Pixel::f32;      // what each colour channel is stored as (hdr: RGBE, from f32)
+  bool linear = true;            // linear radiance; else display transform and sRGB encoding
+  bool exr() const { return name == "openexr"; }
+};
+
+// --bit-depth and --exr-type as given (0 / empty: the format's default).
+struct OutputOptions {
+  int bit_depth = 0;     // 8, 16 or 32 (32: TIFF only, linear float)
+  std::string exr_type;  // half or float (EXR only)
+};
+
+// Throws UsageError("--bit-depth" / "--exr-type") for a value neither option takes, whatever
+// the file: for --crops-from-stdin, whose outputs arrive later.
+void check_output_options(const OutputOptions& options);
 
 // Throws raio::Error(where = path) unless a file can be created at path: the folder exists, is
 // a folder, is writable (checked by creating and removing a probe file) and path is not a folder.
 void check_writable_file(const std::filesystem::path& path);
 
-// Throws raio::Error(where = path) for an unknown extension, a missing or unwritable folder,
-// or AOVs requested for a format that cannot hold them. Run before rendering.
-ImageFormat check_output_path(const std::filesystem::path& path, const std::vector<std::string>& aovs);
+// Throws UsageError for an extension OpenImageIO cannot write, an option the format cannot
+// honour (--bit-depth 16 on JPEG, --bit-depth on EXR or HDR, --exr-type on anything but EXR)
+// or AOVs on anything but EXR, each naming the option (or the file) and the file; Error for a
+// missing or unwritable folder. Run before rendering.
+ImageFormat check_output_path(const std::filesystem::path& path, const std::vector<std::string>& aovs,
+                              const OutputOptions& options = {});
 
 // Where an image's pixels lie in a bigger one (a crop of a frame): EXR records it as the data
-// window inside the full display window, so oiiotool and Nuke place the crop; PNG cannot, and
-// holds the crop's pixels alone. full_width 0: the image is the whole frame.
+// window inside the full display window, so oiiotool and Nuke place the crop; the other formats
+// hold the crop's pixels alone. full_width 0: the image is the whole frame.
 struct ImagePlacement {
   std::uint32_t x = 0, y = 0;
   std::uint32_t full_width = 0, full_height = 0;
@@ -40,8 +63,11 @@ struct ImagePlacement {
 class ImageWriter {
  public:
   // aovs: any of depth, normal, albedo, primid (EXR only; checked by check_output_path).
+  // Display-referred formats get the radiance sRGB-encoded as it is (apply the display
+  // transform first: apps/raio/frame_output.h).
   ImageWriter(const std::filesystem::path& path, std::uint32_t width, std::uint32_t height,
-              const std::vector<std::string>& aovs, const ImagePlacement& placement = {});
+              const std::vector<std::string>& aovs, const ImagePlacement& placement = {},
+              const OutputOptions& options = {});
   ~ImageWriter();
   ImageWriter(const ImageWriter&) = delete;
   ImageWriter& operator=(const ImageWriter&) = delete;
@@ -66,12 +92,16 @@ class ImageWriter {
 // The whole image at once (through an ImageWriter). A result of a crop (result.region) is
 // placed in a full_width x full_height frame when those are given.
 void write_image(const std::filesystem::path& path, const RenderResult& result, const std::vector<std::string>& aovs,
-                 std::uint32_t full_width = 0, std::uint32_t full_height = 0);
+                 std::uint32_t full_width = 0, std::uint32_t full_height = 0, const OutputOptions& options = {});
 
-// Linear radiance to an sRGB-encoded 8-bit value (clamped), the same transfer PNG output uses.
+// Linear radiance to an sRGB-encoded 8-bit value (clamped), the transfer 8-bit outputs use.
 unsigned char linear_to_srgb8(float v);
+// The same to 16 bits, computed in double: float's pow is off by up to an ulp, which moves a
+// 16-bit code that lies near a half.
+std::uint16_t linear_to_srgb16(float v);
 
-// Reads any image OIIO reads as linear float RGB (sRGB PNGs are decoded); for tests and tools.
+// Reads any image OIIO reads as linear float RGB (integer files are decoded from sRGB); for
+// tests and tools.
 std::vector<float> read_image_rgb(const std::filesystem::path& path, int& width, int& height);
 
 }  // namespace raio

@@ -26,7 +26,7 @@ double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_c
 
 void serve_crops(RenderJob& job, TileScheduler& devices, const std::vector<std::string>& aovs,
                  const DisplayTransform& display, const std::function<void()>& check_validation, std::istream& in,
-                 std::FILE* out) {
+                 std::FILE* out, const OutputOptions& options) {
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
@@ -37,9 +37,10 @@ void serve_crops(RenderJob& job, TileScheduler& devices, const std::vector<std::
       const std::string output = line.substr(space + 1);
       // Only the region changes between crops: the prepared scene (and its BVH) is reused.
       job.settings.region = parse_crop(line.substr(0, space), job.settings.width, job.settings.height);
-      const ImageFormat format = check_output_path(output, aovs);
+      const ImageFormat format = check_output_path(output, aovs, options);
       const auto t0 = std::chrono::steady_clock::now();
-      FrameOutput image(output, format, job.settings.region, job.settings.width, job.settings.height, aovs, display);
+      FrameOutput image(output, format, job.settings.region, job.settings.width, job.settings.height, aovs, display,
+                        options);
       FrameCallbacks cb;
       cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
         image.write(radiance, aov);

@@ -15,16 +15,18 @@
 #include <vector>
 
 #include "engine/display_transform.h"
+#include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "engine/tile_scheduler.h"
 
 namespace raio::app {
 
-// Each crop is streamed into its file as `raio render --crop` writes it (PNG through display,
-// EXR placed in the full frame). check_validation: throws when Vulkan validation reported
+// Each crop is streamed into its file as `raio render --crop` writes it (display-referred
+// formats through the display transform, EXR placed in the full frame; --bit-depth and
+// --exr-type as options, checked against each output). check_validation: throws when Vulkan validation reported
 // messages (--validation).
 void serve_crops(RenderJob& job, TileScheduler& devices, const std::vector<std::string>& aovs,
                  const DisplayTransform& display, const std::function<void()>& check_validation, std::istream& in,
-                 std::FILE* out);
+                 std::FILE* out, const OutputOptions& options = {});
 
 }  // namespace raio::app

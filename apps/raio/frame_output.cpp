@@ -20,25 +20,42 @@ class Timer {
 
 }  // namespace
 
+const char* const kOutputFormatsHelp =
+    "Output formats (-o FILE, chosen by its extension; any format OpenImageIO writes):\n"
+    "  display-referred, after --exposure/--tonemap, sRGB-encoded:\n"
+    "    .png .tif/.tiff .ppm/.pnm    8 bits per channel, or 16 with --bit-depth 16 (also .sgi .dpx .rla)\n"
+    "    .jpg .bmp .tga .webp .gif     8 bits per channel (and any other format OpenImageIO writes)\n"
+    "  linear radiance (no display transform):\n"
+    "    .exr                          float, or half with --exr-type half (Z and primid stay float);\n"
+    "                                  the only format for --aov; a crop is its data window\n"
+    "    .hdr                          RGBE (8-bit mantissas sharing an exponent: about 1% precision)\n"
+    "    .tif --bit-depth 32           float\n"
+    "  Refused before rendering: --bit-depth 16 where a format holds 8, --bit-depth on .exr/.hdr,\n"
+    "  --exr-type on anything but .exr, --aov on anything but .exr, extensions OpenImageIO cannot write.\n"
+    "  A crop is written as its own pixels in every format but EXR.";
+
 FrameOutput::FrameOutput(std::filesystem::path path, ImageFormat format, const PixelRect& region,
                          std::uint32_t full_width, std::uint32_t full_height, std::vector<std::string> aovs,
-                         const DisplayTransform& display)
+                         const DisplayTransform& display, const OutputOptions& options)
     : path_(std::move(path)),
       format_(format),
       region_(region),
       full_width_(full_width),
       full_height_(full_height),
       aovs_(std::move(aovs)),
-      display_(display) {}
+      display_(display),
+      options_(options) {}
 
 ImageWriter& FrameOutput::writer() {
-  if (!writer_) writer_.emplace(path_, region_.w, region_.h, aovs_, ImagePlacement{region_.x, region_.y, full_width_, full_height_});
+  if (!writer_)
+    writer_.emplace(path_, region_.w, region_.h, aovs_, ImagePlacement{region_.x, region_.y, full_width_, full_height_},
+                    options_);
   return *writer_;
 }
 
 void FrameOutput::write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
   Timer t(write_ms_);
-  if (format_ != ImageFormat::png || display_.identity()) {
+  if (format_.linear || display_.identity()) {
     writer().write(radiance, aov);
     return;
   }

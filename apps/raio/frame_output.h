@@ -1,7 +1,8 @@
 // The image file a render streams into, shared by `raio render` and --crops-from-stdin: bands
-// arrive from the renderer's sink and go to the streamed ImageWriter; PNG bands pass through
-// the display transform first (EXR stays linear); a crop is placed in the full frame (EXR's
-// data window inside the display window). The file is opened with the first band, so a frame
+// arrive from the renderer's sink and go to the streamed ImageWriter; bands of display-referred
+// formats (PNG, JPEG, TIFF, ...) pass through the display transform first (EXR, HDR and 32-bit
+// TIFF stay linear); a crop is placed in the full frame (EXR's data window inside the display
+// window). The file is opened with the first band, so a frame
 // that fails before (every device lost) leaves no half-begun file, and it only becomes `path`
 // at finish().
 #pragma once
@@ -20,11 +21,16 @@
 
 namespace raio::app {
 
+// The formats `raio render -o` writes and the rules for them, for --help.
+extern const char* const kOutputFormatsHelp;
+
 class FrameOutput {
  public:
   // region: the pixels rendered, in the full_width x full_height frame.
+  // format and options: check_output_path's answer and what it was asked.
   FrameOutput(std::filesystem::path path, ImageFormat format, const PixelRect& region, std::uint32_t full_width,
-              std::uint32_t full_height, std::vector<std::string> aovs, const DisplayTransform& display);
+              std::uint32_t full_height, std::vector<std::string> aovs, const DisplayTransform& display,
+              const OutputOptions& options = {});
 
   // The renderer's sink: the next pixels of the region in row-major order.
   void write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov);
@@ -35,13 +41,13 @@ class FrameOutput {
   ImageWriter& writer();
 
  private:
-
   std::filesystem::path path_;
   ImageFormat format_;
   PixelRect region_;
   std::uint32_t full_width_, full_height_;
   std::vector<std::string> aovs_;
   DisplayTransform display_;
+  OutputOptions options_;
   std::optional<ImageWriter> writer_;
   std::vector<glm::vec3> shown_;
   double write_ms_ = 0.0;

@@ -59,6 +59,7 @@ struct RenderOptions {
   std::optional<std::string> crop;         // X0,Y0,X1,Y1
   std::optional<std::string> crop_window;  // FX0,FX1,FY0,FY1
   bool crops_from_stdin = false;
+  OutputOptions image;  // --bit-depth, --exr-type
 };
 
 // "v" or "r,g,b": finite numbers, for colour options.
@@ -147,7 +148,8 @@ void run(const RenderOptions& o) {
   BackendRequest backend = o.backend;
   backend.threads = thread_count(o.backend.threads);
   // Everything that can fail cheaply fails before the render starts.
-  const ImageFormat format = o.crops_from_stdin ? ImageFormat::exr : check_output_path(o.output, o.aov);
+  check_output_options(o.image);  // also for --crops-from-stdin, whose outputs come later
+  const ImageFormat format = o.crops_from_stdin ? ImageFormat{} : check_output_path(o.output, o.aov, o.image);
   if (!o.stats.empty()) check_writable_file(o.stats);
   GltfOptions gltf;
   gltf.allow_external_uris = o.allow_external_uris;
@@ -201,13 +203,13 @@ void run(const RenderOptions& o) {
                                   {"triangles", job.triangles}};
     std::printf("%s\n", ready.dump().c_str());
     std::fflush(stdout);
-    serve_crops(job, scheduler, o.aov, display, check_validation, std::cin, stdout);
+    serve_crops(job, scheduler, o.aov, display, check_validation, std::cin, stdout, o.image);
     return;
   }
   // The image is written band by band as the devices finish them (memory grows with a band,
   // not the frame) into a temporary that only becomes o.output once everything below has
   // worked. A crop is placed in the full frame (EXR's data window).
-  FrameOutput image(o.output, format, frame_region(s), s.width, s.height, o.aov, display);
+  FrameOutput image(o.output, format, frame_region(s), s.width, s.height, o.aov, display, o.image);
   Progress progress("rendering", log_enabled(LogLevel::info));
   FrameCallbacks cb;
   cb.progress = [&](double f) { progress.update(f); };
@@ -277,11 +279,18 @@ void run(const RenderOptions& o) {
 
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a glTF 2.0 scene (or a built-in one) to PNG or EXR");
+  CLI::App* cmd = app.add_subcommand("render", "Render a glTF 2.0 scene (or a built-in one) to an image (PNG, EXR, JPEG, TIFF, HDR, ...)");
   complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")
                      ->capture_default_str());
-  complete_files(cmd->add_option("-o,--output", o->output, "Output image (.png sRGB 8-bit, .exr linear float)")
+  complete_files(cmd->add_option("-o,--output", o->output,
+                                 "Output image, any format OpenImageIO writes, by extension (.png, .jpg, .tif, .exr, "
+                                 ".hdr, ...: see below)")
                      ->capture_default_str());
+  cmd->add_option("--bit-depth", o->image.bit_depth,
+                  "Bits per channel: 8 or 16 for PNG, TIFF, PPM (default 8); 32: linear float TIFF");
+  complete_choices(cmd->add_option("--exr-type", o->image.exr_type, "EXR pixel type: half or float (default float)"),
+                   {"half", "float"});
+  cmd->footer(kOutputFormatsHelp);
   cmd->add_option("--width", o->settings.width, "Image width in pixels")->capture_default_str();
   auto* height = cmd->add_option("--height", o->settings.height,
                                  "Image height in pixels (default: --width over the camera's aspect ratio)")
