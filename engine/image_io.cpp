@@ -112,7 +112,7 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(where);
   if (!out) {
     OIIO::geterror();  // OpenImageIO's own sentence repeats the path; ours is one line
-    throw UsageError(where, "OpenImageIO cannot write '" + ext + "' files" + kSome);
+    throw UsageError(where, "OpenImageIO has no writer for the '" + ext + "' format" + kSome);
   }
   ImageFormat f;
   f.name = out->format_name();
@@ -157,19 +157,25 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
   return f;
 }
 
+namespace {
+double srgb_encode(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055; }
+}  // namespace
+
 unsigned char linear_to_srgb8(float v) {
   if (!(v > 0.0f)) return 0;  // also maps NaN to black
   if (v >= 1.0f) return 255;
-  float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
-  return static_cast<unsigned char>(std::lround(s * 255.0f));
+  const float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+  const float x = s * 255.0f;
+  // Float's result is within a few ulps (under 1e-4 of a code); near a half that can pick the
+  // wrong code (6 floats in 2^20 did), so there the encoding is redone in double.
+  if (std::fabs(x - std::floor(x) - 0.5f) < 1e-3f) return static_cast<unsigned char>(std::lround(srgb_encode(v) * 255.0));
+  return static_cast<unsigned char>(std::lround(x));
 }
 
 std::uint16_t linear_to_srgb16(float v) {
   if (!(v > 0.0f)) return 0;  // also maps NaN to black
   if (v >= 1.0f) return 65535;
-  const double d = v;
-  const double s = d <= 0.0031308 ? 12.92 * d : 1.055 * std::pow(d, 1.0 / 2.4) - 0.055;
-  return static_cast<std::uint16_t>(std::lround(s * 65535.0));
+  return static_cast<std::uint16_t>(std::lround(srgb_encode(v) * 65535.0));
 }
 
 struct ImageWriter::State {

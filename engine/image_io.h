@@ -94,10 +94,10 @@ class ImageWriter {
 void write_image(const std::filesystem::path& path, const RenderResult& result, const std::vector<std::string>& aovs,
                  std::uint32_t full_width = 0, std::uint32_t full_height = 0, const OutputOptions& options = {});
 
-// Linear radiance to an sRGB-encoded 8-bit value (clamped), the transfer 8-bit outputs use.
+// Linear radiance to sRGB-encoded 8- and 16-bit codes (clamped; NaN is 0), the transfer
+// display-referred outputs use: the exact encoding, rounded to the nearest code (float's pow
+// alone is off by an ulp or two, which picks the wrong code near a half).
 unsigned char linear_to_srgb8(float v);
-// The same to 16 bits, computed in double: float's pow is off by up to an ulp, which moves a
-// 16-bit code that lies near a half.
 std::uint16_t linear_to_srgb16(float v);
 
 // Reads any image OIIO reads as linear float RGB (integer files are decoded from sRGB); for
