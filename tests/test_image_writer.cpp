@@ -69,12 +69,20 @@ const std::vector<std::string> kAllAovs = {"depth", "normal", "albedo", "primid"
 TEST(ImageWriter, BandsInAnyChunksEqualTheWholeImage) {
   const auto dir = test::temp_dir("writer-bands");
   const RenderResult r = random_image(1000, 301, 1);
-  for (const char* ext : {".exr", ".png"}) {
-    const std::vector<std::string> aovs = std::string(ext) == ".exr" ? kAllAovs : std::vector<std::string>{};
-    const fs::path whole = dir / (std::string("whole") + ext), chunked = dir / (std::string("chunked") + ext);
+  // Each kind of band buffer: float (EXR, also as half), 8-bit and 16-bit codes.
+  struct Case {
+    const char* name;
+    const char* ext;
+    OutputOptions options;
+  };
+  const Case cases[] = {{"", ".exr", {}}, {"", ".png", {}}, {"-half", ".exr", {0, "half"}}, {"-16", ".tif", {16, ""}}};
+  for (const Case& c : cases) {
+    const std::string ext = std::string(c.name) + c.ext;
+    const std::vector<std::string> aovs = std::string(c.ext) == ".exr" ? kAllAovs : std::vector<std::string>{};
+    const fs::path whole = dir / ("whole" + ext), chunked = dir / ("chunked" + ext);
     // The reference: every pixel in one call.
-    write_image(whole, r, aovs);
-    ImageWriter w(chunked, r.width, r.height, aovs);
+    write_image(whole, r, aovs, 0, 0, c.options);
+    ImageWriter w(chunked, r.width, r.height, aovs, {}, c.options);
     EXPECT_EQ(w.band_rows(), 65u);
     std::size_t at = 0;
     for (std::size_t n : {std::size_t(1), std::size_t(999), std::size_t(65000), std::size_t(1), std::size_t(70000)}) {
@@ -88,7 +96,7 @@ TEST(ImageWriter, BandsInAnyChunksEqualTheWholeImage) {
     w.finish();
     int ca = 0, cb = 0;
     const std::vector<float> a = read_all(whole, ca), b = read_all(chunked, cb);
-    EXPECT_EQ(ca, std::string(ext) == ".exr" ? 11 : 3);
+    EXPECT_EQ(ca, std::string(c.ext) == ".exr" ? 11 : 3);
     EXPECT_EQ(ca, cb);
     ASSERT_EQ(a.size(), b.size());
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0) << ext;
@@ -108,7 +116,8 @@ TEST(ImageWriter, BandsInAnyChunksEqualTheWholeImage) {
     EXPECT_EQ(px[i * 11 + idx("albedo.G")], r.aov[i].albedo.y);
     EXPECT_EQ(px[i * 11 + idx("primid")], r.aov[i].primid == gpu::RAIO_NO_HIT ? -1.0f : float(i));
   }
-  EXPECT_EQ(listing(dir), (std::vector<std::string>{"chunked.exr", "chunked.png", "whole.exr", "whole.png"}));
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"chunked-16.tif", "chunked-half.exr", "chunked.exr", "chunked.png",
+                                                    "whole-16.tif", "whole-half.exr", "whole.exr", "whole.png"}));
   fs::remove_all(dir);
 }
 
