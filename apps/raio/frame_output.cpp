@@ -23,16 +23,17 @@ class Timer {
 const char* const kOutputFormatsHelp =
     "Output formats (-o FILE, chosen by its extension; any format OpenImageIO writes):\n"
     "  display-referred, after --exposure/--tonemap, sRGB-encoded:\n"
-    "    .png .tif/.tiff .ppm/.pnm    8 bits per channel, or 16 with --bit-depth 16 (also .sgi .dpx .rla)\n"
-    "    .jpg .bmp .tga .webp .gif     8 bits per channel (and any other format OpenImageIO writes)\n"
+    "    .png .tif/.tiff .sgi .dpx .rla  8 bits per channel, or 16 with --bit-depth 16\n"
+    "    .ppm/.pnm                       8 bits (16 only where OpenImageIO's PNM writer holds them: 2.4's does not)\n"
+    "    .jpg .bmp .tga .webp .gif ...   8 bits per channel (any other format OpenImageIO writes)\n"
     "  linear radiance (no display transform):\n"
-    "    .exr                          float, or half with --exr-type half (Z and primid stay float);\n"
-    "                                  the only format for --aov; a crop is its data window\n"
-    "    .hdr                          RGBE (8-bit mantissas sharing an exponent: about 1% precision)\n"
-    "    .tif --bit-depth 32           float\n"
+    "    .exr                            float, or half with --exr-type half (Z and primid stay float);\n"
+    "                                    the only format for --aov; a crop is its data window\n"
+    "    .hdr                            RGBE: each channel within 1/128 of the pixel's largest\n"
+    "    .tif with --bit-depth 32        float\n"
     "  Refused before rendering: --bit-depth 16 where a format holds 8, --bit-depth on .exr/.hdr,\n"
-    "  --exr-type on anything but .exr, --aov on anything but .exr, extensions OpenImageIO cannot write.\n"
-    "  A crop is written as its own pixels in every format but EXR.";
+    "  --exr-type on anything but .exr, --aov on anything but .exr, extensions OpenImageIO cannot\n"
+    "  write (and .pgm/.pbm, .iff, .zfile). Every format but EXR holds a crop's pixels alone.\n";
 
 FrameOutput::FrameOutput(std::filesystem::path path, ImageFormat format, const PixelRect& region,
                          std::uint32_t full_width, std::uint32_t full_height, std::vector<std::string> aovs,

@@ -287,7 +287,7 @@ void add_render_command(CLI::App& app) {
                                  ".hdr, ...: see below)")
                      ->capture_default_str());
   cmd->add_option("--bit-depth", o->image.bit_depth,
-                  "Bits per channel: 8 or 16 for PNG, TIFF, PPM (default 8); 32: linear float TIFF");
+                  "Bits per channel of display-referred files: 8 (default) or 16 (PNG, TIFF, ...); 32: linear float TIFF");
   complete_choices(cmd->add_option("--exr-type", o->image.exr_type, "EXR pixel type: half or float (default float)"),
                    {"half", "float"});
   cmd->footer(kOutputFormatsHelp);
