@@ -84,3 +84,4 @@ if(NOT RAIO_SANITIZE AND RAIO_FARM_PYTHON_RESOLVED)
   set_tests_properties(charts.test_charts PROPERTIES LABELS charts TIMEOUT 300
                        ENVIRONMENT "RAIO_EXE=$<TARGET_FILE:raio>;RAIO_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+add_subdirectory(python)
