@@ -23,6 +23,8 @@ REFUSED = {
     "--allow-external-uris": "not available in raio-farm: it ships only the files beside the scene to its workers",
     "--time-limit": "not available in raio-farm: every tile renders all its samples (lower --spp instead)",
     "--log-level": "not available in raio-farm: its workers' messages come back in their answers (-q quiets the farm)",
+    "--bit-depth": "not available in raio-farm: it writes 8-bit PNG or float EXR",
+    "--exr-type": "not available in raio-farm: it writes float EXR",
 }
 
 # Options of `raio render --help` that only the command-line parser itself has.
