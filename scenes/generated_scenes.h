@@ -1,6 +1,8 @@
 // Procedural scenes named by a spec, for scale tests and benchmarks: "gen:sphere:N" is a
 // displaced, tessellated sphere of about N triangles over a ground quad, with one camera and
-// one point light. Deterministic: the same spec gives the same triangles on every machine.
+// one point light; "gen:terrain:N" is a ridged heightfield of about N triangles lit by two
+// point lights, one high and one low and grazing. Deterministic: the same spec gives the same
+// triangles on every machine.
 #pragma once
 #include <cstdint>
 #include <string_view>
