@@ -1,6 +1,7 @@
-// The CpuAccel intersect/occlude stages: dispatch to the AVX2 kernels (8-wide nodes and
-// triangle groups, cpu_accel_avx2.cpp) or the SSE2 ones here (4-wide; SSE2 is baseline x86-64),
-// both instances of cpu_accel_kernels.h; the shared traversal where there is no CPU layout.
+// The CpuAccel intersect/occlude stages: dispatch to the AVX-512 kernels (16-ray packets over
+// 8-wide nodes, cpu_accel_avx512.cpp), the AVX2 ones (8-ray packets, cpu_accel_avx2.cpp) or the
+// SSE2 ones here (4-wide; SSE2 is baseline x86-64), all instances of cpu_accel_kernels.h and
+// cpu_packet.h; the shared traversal where there is no CPU layout.
 #include <emmintrin.h>
 
 #include "cpu_accel_layout.h"
@@ -49,6 +50,8 @@ void intersect_batch(const CpuAccel& accel, const gpu::SceneView& scene, const g
                      const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n) {
   if (!accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u || (fp.flags & gpu::RAIO_FLAG_MT_EPSILON) != 0u)
     intersect_batch(scene, fp, rays, hits, n);
+  else if (accel.data->width == 16)
+    intersect_batch_avx512(accel.data->a8, scene, rays, hits, n);
   else if (accel.data->width == 8)
     intersect_batch_avx2(accel.data->a8, scene, rays, hits, n);
   else
@@ -59,8 +62,11 @@ std::size_t occluded_batch(const CpuAccel& accel, const gpu::SceneView& scene, c
                            const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n) {
   if (!accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u || (fp.flags & gpu::RAIO_FLAG_MT_EPSILON) != 0u)
     return occluded_batch(scene, fp, shadows, occluded, n);
-  if (accel.data->width == 8)
-    occluded_batch_avx2(accel.data->a8, scene, shadows, occluded, n);
+  const std::size_t stride = fp.light_count;
+  if (accel.data->width == 16)
+    occluded_batch_avx512(accel.data->a8, scene, shadows, occluded, n, stride);
+  else if (accel.data->width == 8)
+    occluded_batch_avx2(accel.data->a8, scene, shadows, occluded, n, stride);
   else
     kernels::any_batch<SseV>(accel.data->a4, scene, shadows, occluded, n);
   std::size_t tested = 0;

@@ -116,18 +116,19 @@ std::size_t CpuAccel::bytes() const {
 int CpuAccel::width() const { return data ? data->width : 0; }
 
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
+bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2"); }
 
 CpuAccel build_cpu_accel(const PreparedScene& scene, int width) {
   CpuAccel a;
   // A tree that is one leaf gains nothing from the wide layout: the shared traversal runs it.
   if (!scene.uses_bvh || scene.nodes.empty() || scene.nodes[0].count > 0) return a;
-  if (width == 0) width = cpu_has_avx2() ? 8 : 4;
-  if (width != 4 && !(width == 8 && cpu_has_avx2()))
+  if (width == 0) width = cpu_has_avx512() ? 16 : cpu_has_avx2() ? 8 : 4;
+  if (width != 4 && !(width == 8 && cpu_has_avx2()) && !(width == 16 && cpu_has_avx512()))
     throw Error("cpu accel", "width " + std::to_string(width) + " is not available on this CPU");
   auto d = std::make_shared<CpuAccelData>();
   d->width = width;
-  // Leaves of up to W triangles: one SIMD test (docs/bvh.md has the measurement).
-  if (width == 8)
+  // Leaves of up to 8 triangles: one SIMD test (docs/bvh.md has the measurement).
+  if (width >= 8)
     collapse(scene, 8, d->a8);
   else
     collapse(scene, 8, d->a4);

@@ -1,6 +1,6 @@
 // The CPU-only acceleration layout (private to cpu/cpu_accel*.cpp): W-wide nodes collapsed from
-// the binary BVH (W = 4 for SSE2, 8 for AVX2) and leaf triangles copied into SoA groups of W
-// for the SIMD watertight test.
+// the binary BVH (W = 4 for SSE2, 8 for AVX2 and AVX-512) and leaf triangles copied into SoA
+// groups of W for the SIMD watertight test.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -41,7 +41,7 @@ struct AccelW {
 };
 
 struct CpuAccelData {
-  int width = 4;  // which of the two layouts is filled
+  int width = 4;  // ray lanes: 4 (SSE2, a4 filled), 8 (AVX2, a8), 16 (AVX-512, a8)
   AccelW<4> a4;
   AccelW<8> a8;
 };
@@ -50,6 +50,11 @@ struct CpuAccelData {
 void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
                           gpu::HitItem* hits, std::size_t n);
 void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                         std::uint8_t* occluded, std::size_t n);
+                         std::uint8_t* occluded, std::size_t n, std::size_t stride);
+// The AVX-512 traversal (cpu_accel_avx512.cpp): 16-ray packets; only where the CPU has AVX-512 F.
+void intersect_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
+                            gpu::HitItem* hits, std::size_t n);
+void occluded_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
+                           std::uint8_t* occluded, std::size_t n, std::size_t stride);
 
 }  // namespace raio::cpu

@@ -389,9 +389,11 @@ TEST(CpuAccel, MatchesSharedTraversal) {
     for (auto& s : octant.shadow) s.dir = glm::abs(s.dir);
     const Rays* sets[3] = {&rays, &cam, &octant};
     Answers ref[3] = {trace(p, rays), trace(p, cam), trace(p, octant)};
-    // Both SIMD paths: SSE2 (4-wide) always, AVX2 (8-wide) where the CPU has it.
-    for (int width : {4, 8}) {
+    // Every SIMD path: SSE2 (4-wide) always, AVX2 (8-wide) and AVX-512 (16-ray packets) where
+    // the CPU has them.
+    for (int width : {4, 8, 16}) {
       if (width == 8 && !cpu::cpu_has_avx2()) continue;
+      if (width == 16 && !cpu::cpu_has_avx512()) continue;
       cpu::CpuAccel accel = cpu::build_cpu_accel(p, width);
       ASSERT_EQ(accel.width(), width);
       for (int k = 0; k < 3; ++k) {

@@ -60,7 +60,10 @@ struct Workload {
   gpu::SceneView view;
   gpu::FrameParams fp{};
   std::vector<gpu::RayItem> primary;
-  std::vector<gpu::ShadowItem> shadow;  // only items with tmax > 0
+  // The renderer's shadow slots (slot = primary ray * light count + light); empty slots
+  // (tmax = 0: a miss, or the light behind the surface) stay, as the occlude stage gets them.
+  std::vector<gpu::ShadowItem> shadow;
+  std::size_t shadow_rays = 0;  // slots with tmax > 0: the rays every method traces
   std::vector<gpu::RayItem> mirror;     // reflection rays of bounces 1..g_depth (mirror scenes)
 };
 
@@ -74,11 +77,13 @@ gpu::SceneView view_of(const PreparedScene& p) {
   return v;
 }
 
+// Tasks of `batch` items (a multiple of the light count for shadow slots, so a task holds
+// whole primary rays' slots as the renderer's batches do).
 template <class F>
-void batched(std::size_t n, F f) {
-  tbb::parallel_for(std::size_t(0), (n + kBatch - 1) / kBatch, [&](std::size_t b) {
-    std::size_t lo = b * kBatch;
-    f(lo, std::min(kBatch, n - lo));
+void batched(std::size_t n, F f, std::size_t batch = kBatch) {
+  tbb::parallel_for(std::size_t(0), (n + batch - 1) / batch, [&](std::size_t b) {
+    std::size_t lo = b * batch;
+    f(lo, std::min(batch, n - lo));
   });
 }
 
@@ -103,12 +108,14 @@ void make_rays(const Scene& scene, Workload& w, std::uint32_t width, std::uint32
   batched(hits.size(), [&](std::size_t lo, std::size_t n) {
     cpu::intersect_batch(w.view, fp, w.primary.data() + lo, hits.data() + lo, n);
   });
+  w.shadow.assign(hits.size() * fp.light_count, gpu::ShadowItem{});
   for (std::size_t i = 0; i < hits.size(); ++i) {
     if (hits[i].prim == gpu::RAIO_NO_HIT) continue;
     gpu::SurfacePoint s = gpu::surface_at(w.view, fp, w.primary[i], hits[i]);
     for (std::uint32_t l = 0; l < fp.light_count; ++l) {
       gpu::ShadowItem sh = gpu::shadow_item(w.view, w.primary[i], s, l);
-      if (sh.tmax > 0.0f) w.shadow.push_back(sh);
+      w.shadow[i * fp.light_count + l] = sh;
+      w.shadow_rays += sh.tmax > 0.0f;
     }
   }
   if (!w.prep.has_mirrors) return;
@@ -283,12 +290,36 @@ void embree_intersect16(const Embree& e, const Rays& rays, std::vector<unsigned>
   });
 }
 
+std::size_t slot_batch(const Workload& w) { return kBatch * std::max<std::size_t>(w.fp.light_count, 1); }
+
+// The 16-wide loops fill each packet with one light's non-empty slots (slot i, i + L, ...), the
+// packets Raio's occlude makes too, so both get rays that share their end point.
+template <class F>
+void light_packets(const Workload& w, std::size_t lo, std::size_t n, F f) {
+  const std::size_t L = std::max<std::size_t>(w.fp.light_count, 1);
+  for (std::size_t l = 0; l < L; ++l) {
+    std::size_t idx[16];
+    int cnt = 0;
+    for (std::size_t i = lo + l; i < lo + n; i += L) {
+      if (!(w.shadow[i].tmax > 0.0f)) continue;
+      idx[cnt++] = i;
+      if (cnt == 16) {
+        f(idx, cnt);
+        cnt = 0;
+      }
+    }
+    if (cnt) f(idx, cnt);
+  }
+}
+
 void embree_occluded1(const Embree& e, const Workload& w, std::vector<std::uint8_t>& occ) {
   batched(w.shadow.size(), [&](std::size_t lo, std::size_t n) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     for (std::size_t i = lo; i < lo + n; ++i) {
       const gpu::ShadowItem& s = w.shadow[i];
+      occ[i] = 0;
+      if (!(s.tmax > 0.0f)) continue;
       RTCRay r{};
       r.org_x = s.origin.x, r.org_y = s.origin.y, r.org_z = s.origin.z;
       r.dir_x = s.dir.x, r.dir_y = s.dir.y, r.dir_z = s.dir.z;
@@ -296,7 +327,7 @@ void embree_occluded1(const Embree& e, const Workload& w, std::vector<std::uint8
       rtcOccluded1(e.scene, &ctx, &r);
       occ[i] = r.tfar < 0.0f ? 1 : 0;  // Embree sets tfar to -inf when blocked
     }
-  });
+  }, slot_batch(w));
 }
 
 void embree_occluded16(const Embree& e, const Workload& w, std::vector<std::uint8_t>& occ) {
@@ -304,19 +335,19 @@ void embree_occluded16(const Embree& e, const Workload& w, std::vector<std::uint
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    for (std::size_t p = lo; p < lo + n; p += 16) {
+    for (std::size_t i = lo; i < lo + n; ++i) occ[i] = 0;
+    light_packets(w, lo, n, [&](const std::size_t* idx, int cnt) {
       alignas(64) RTCRay16 r;
       alignas(64) int valid[16];
       for (int k = 0; k < 16; ++k) {
-        std::size_t i = p + k;
-        valid[k] = i < lo + n ? -1 : 0;
-        const gpu::ShadowItem& s = w.shadow[std::min(i, lo + n - 1)];
+        valid[k] = k < cnt ? -1 : 0;
+        const gpu::ShadowItem& s = w.shadow[idx[std::min(k, cnt - 1)]];
         set_lane(r, k, s.origin, s.dir, s.tmax);
       }
       rtcOccluded16(valid, e.scene, &ctx, &r);
-      for (int k = 0; k < 16 && p + k < lo + n; ++k) occ[p + k] = r.tfar[k] < 0.0f ? 1 : 0;
-    }
-  });
+      for (int k = 0; k < cnt; ++k) occ[idx[k]] = r.tfar[k] < 0.0f ? 1 : 0;
+    });
+  }, slot_batch(w));
 }
 
 // The same four loops through Embree 4's API: the 1-wide calls with its default (incoherent)
@@ -362,6 +393,8 @@ void embree4_occluded1(const Embree4& e, const Workload& w, std::vector<std::uin
     e4::Arguments args = e4::arguments(e4::kQueryIncoherent);
     for (std::size_t i = lo; i < lo + n; ++i) {
       const gpu::ShadowItem& s = w.shadow[i];
+      occ[i] = 0;
+      if (!(s.tmax > 0.0f)) continue;
       e4::Ray r{};
       r.org_x = s.origin.x, r.org_y = s.origin.y, r.org_z = s.origin.z;
       r.dir_x = s.dir.x, r.dir_y = s.dir.y, r.dir_z = s.dir.z;
@@ -369,25 +402,25 @@ void embree4_occluded1(const Embree4& e, const Workload& w, std::vector<std::uin
       e.api.Occluded1(e.scene, &r, &args);
       occ[i] = r.tfar < 0.0f ? 1 : 0;
     }
-  });
+  }, slot_batch(w));
 }
 
 void embree4_occluded16(const Embree4& e, const Workload& w, std::vector<std::uint8_t>& occ) {
   batched(w.shadow.size(), [&](std::size_t lo, std::size_t n) {
     e4::Arguments args = e4::arguments(e4::kQueryCoherent);
-    for (std::size_t p = lo; p < lo + n; p += 16) {
+    for (std::size_t i = lo; i < lo + n; ++i) occ[i] = 0;
+    light_packets(w, lo, n, [&](const std::size_t* idx, int cnt) {
       alignas(64) e4::Ray16 r;
       alignas(64) int valid[16];
       for (int k = 0; k < 16; ++k) {
-        std::size_t i = p + k;
-        valid[k] = i < lo + n ? -1 : 0;
-        const gpu::ShadowItem& s = w.shadow[std::min(i, lo + n - 1)];
+        valid[k] = k < cnt ? -1 : 0;
+        const gpu::ShadowItem& s = w.shadow[idx[std::min(k, cnt - 1)]];
         set_lane(r, k, s.origin, s.dir, s.tmax);
       }
       e.api.Occluded16(valid, e.scene, &r, &args);
-      for (int k = 0; k < 16 && p + k < lo + n; ++k) occ[p + k] = r.tfar[k] < 0.0f ? 1 : 0;
-    }
-  });
+      for (int k = 0; k < cnt; ++k) occ[idx[k]] = r.tfar[k] < 0.0f ? 1 : 0;
+    });
+  }, slot_batch(w));
 }
 
 void raio_intersect(const Workload& w, const Rays& rays, std::vector<gpu::HitItem>& hits) {
@@ -399,7 +432,7 @@ void raio_intersect(const Workload& w, const Rays& rays, std::vector<gpu::HitIte
 void raio_occluded(const Workload& w, std::vector<std::uint8_t>& occ) {
   batched(w.shadow.size(), [&](std::size_t lo, std::size_t n) {
     cpu::occluded_batch(w.accel, w.view, w.fp, w.shadow.data() + lo, occ.data() + lo, n);
-  });
+  }, slot_batch(w));
 }
 
 double percent(std::size_t part, std::size_t whole) { return whole ? 100.0 * double(part) / double(whole) : 0.0; }
@@ -419,7 +452,7 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
   double bytes = double(w.prep.triangles.size() * sizeof(gpu::Triangle) +
                         w.prep.nodes.size() * sizeof(gpu::BvhNode) + w.accel.bytes());
   std::printf("\n== %s: %zu triangles, %ux%u, %zu primary + %zu shadow rays\n", spec.c_str(), tris, width,
-              height, w.primary.size(), w.shadow.size());
+              height, w.primary.size(), w.shadow_rays);
   std::printf("build: raio BVH %.1f ms (+ cpu layout %.1f ms), %u nodes, %u leaves, depth %u, SAH %.1f; "
               "embree %.1f ms; ratio raio/embree %.2f; raio %.1f bytes/triangle (triangles+nodes+cpu layout)\n",
               w.prep.bvh.build_ms, accel_ms, w.prep.bvh.nodes, w.prep.bvh.leaves, w.prep.bvh.depth,
@@ -483,7 +516,7 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
                 mrays(hits.size(), p16), p1 / pr, p16 / pr);
     std::printf("%d thread%s shadow:  raio %.2f Mrays/s, embree rtcOccluded1  %.2f, rtcOccluded16  coherent %.2f;"
                 " raio/embree1 %.2fx, raio/embree16 %.2fx\n",
-                threads, plural, mrays(ro.size(), sr), mrays(ro.size(), s1), mrays(ro.size(), s16),
+                threads, plural, mrays(w.shadow_rays, sr), mrays(w.shadow_rays, s1), mrays(w.shadow_rays, s16),
                 s1 / sr, s16 / sr);
     if (e4) {
       double q1 = median(t_f1), q16 = median(t_f16), o1 = median(s_f1), o16 = median(s_f16);
@@ -492,7 +525,7 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
                   threads, plural, mrays(hits.size(), q1), mrays(hits.size(), q16), q1 / pr, q16 / pr);
       std::printf("%d thread%s shadow:  embree4 rtcOccluded1  %.2f Mrays/s, rtcOccluded16  coherent %.2f;"
                   " raio/embree4_1 %.2fx, raio/embree4_16 %.2fx\n",
-                  threads, plural, mrays(ro.size(), o1), mrays(ro.size(), o16), o1 / sr, o16 / sr);
+                  threads, plural, mrays(w.shadow_rays, o1), mrays(w.shadow_rays, o16), o1 / sr, o16 / sr);
     }
     if (!w.mirror.empty()) {
       double mr = median(m_raio), m1 = median(m_e1), n1 = median(m_f1);
@@ -511,7 +544,7 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
   }
   for (std::size_t i = 0; i < ro.size(); ++i) ds += ro[i] != eo1[i];
   std::printf("disagreement: primary hit triangle %.4f%% (embree1 vs embree16 %.4f%%), occlusion %.4f%%\n",
-              percent(dh, hits.size()), percent(d16, hits.size()), percent(ds, ro.size()));
+              percent(dh, hits.size()), percent(d16, hits.size()), percent(ds, w.shadow_rays));
   if (e4) {
     std::size_t fh = 0, f16d = 0, fs = 0, fs16 = 0;
     for (std::size_t i = 0; i < hits.size(); ++i) {
@@ -524,7 +557,8 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
     }
     std::printf("disagreement with embree4: primary hit triangle %.4f%% (rtcIntersect16 %.4f%%), occlusion %.4f%% "
                 "(rtcOccluded16 %.4f%%)\n",
-                percent(fh, hits.size()), percent(f16d, hits.size()), percent(fs, ro.size()), percent(fs16, ro.size()));
+                percent(fh, hits.size()), percent(f16d, hits.size()), percent(fs, w.shadow_rays),
+                percent(fs16, w.shadow_rays));
   }
   if (!w.mirror.empty()) {
     std::size_t dm = 0, dm4 = 0;
