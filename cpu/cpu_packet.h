@@ -31,6 +31,7 @@
 //   0 and 1), so a packet's lanes use the very rows the single-ray code would.
 #pragma once
 #include <bit>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 
@@ -39,6 +40,8 @@
 namespace raio::cpu::packet {
 
 using kernels::Ray;
+inline int tune(const char* n, int d) { const char* v = std::getenv(n); return v ? std::atoi(v) : d; }
+inline const int tLeaf = tune("RT_LEAF", 3), tSingle = tune("RT_SINGLE", 1), tFar = tune("RT_FAR", 1), tGroup = tune("RT_GROUP", 3), tLaneBox = tune("RT_LANEBOX", 1), tUni = tune("RT_UNI", 1);
 
 template <class P>
 inline typename P::R shear3(const typename P::R a[3], const typename P::R row[3]) {
@@ -52,6 +55,13 @@ struct Packet {
   static constexpr int W = P::W;
   R o[3], inv[3];          // box tests
   R rx[3], ry[3], rz[3];   // watertight rows (shear), per lane
+  R sx, sy, sz;            // the shear factors the rows hold: dx / dz, dy / dz, 1 / dz
+  unsigned zbits[3], swapbits, fastbits;  // lanes with kz == c; with d[kz] < 0; with 1 / dz finite
+  // Per group: when all its lanes share (kx, ky, kz), the rows' exact zeros and ones are known
+  // and the triangle test takes its short form (lane_triangle); op = o permuted to (kx, ky, kz).
+  bool uniform = false;
+  int kx = 0, ky = 1, kz = 2;
+  R op[3];
   alignas(64) float ox[3][W], dx[3][W];
   alignas(64) float tm[W];    // box bound per lane: closest hit.t * margin, any-hit tmax * margin
   alignas(64) float ttri[W];  // any-hit: the triangle test's tmax
@@ -109,6 +119,12 @@ inline void setup_lanes(Packet<P, N>& pk, const typename P::R* o, const typename
   R dxv = P::blend(X[0], P::blend(X[1], d[2], d[1]), d[0]);
   R dyv = P::blend(Y[0], P::blend(Y[1], d[2], d[1]), d[0]);
   R sx = P::div(dxv, dz), sy = P::div(dyv, dz), sz = P::div(one, dz);
+  pk.sx = sx;
+  pk.sy = sy;
+  pk.sz = sz;
+  for (int c = 0; c < 3; ++c) pk.zbits[c] = P::bits(Z[c]);
+  pk.swapbits = P::bits(swap);
+  pk.fastbits = P::bits(P::cmpge(P::abs(dz), P::set1(1e-30f)));
   for (int c = 0; c < 3; ++c) {
     R ez = P::blend(Z[c], zero, one);
     pk.rx[c] = P::sub(P::blend(X[c], zero, one), P::mul(sx, ez));
@@ -134,6 +150,19 @@ inline void setup_frustum(Packet<P, N>& pk, unsigned lanes) {
     pk.inv_hi[a] = ihi;
     pk.near_off[a] = (pos ? a : 3 + a) * 8;
     pk.far_off[a] = (pos ? 3 + a : a) * 8;
+  }
+  const int l0 = __builtin_ctz(lanes);
+  const int kz = (pk.zbits[0] >> l0 & 1u) ? 0 : (pk.zbits[1] >> l0 & 1u) ? 1 : 2;
+  const unsigned sw = pk.swapbits & lanes;
+  pk.uniform = tUni && (lanes & ~pk.zbits[kz]) == 0 && (sw == 0 || sw == lanes) && (lanes & ~pk.fastbits) == 0;
+  if (pk.uniform) {
+    pk.kz = kz;
+    pk.kx = (kz + 1) % 3;
+    pk.ky = (pk.kx + 1) % 3;
+    if (sw) std::swap(pk.kx, pk.ky);
+    pk.op[0] = pk.o[pk.kx];
+    pk.op[1] = pk.o[pk.ky];
+    pk.op[2] = pk.o[pk.kz];
   }
 }
 
@@ -215,14 +244,45 @@ inline typename P::M lane_triangle(const TriW<8>& g, int k, const Packet<P, N>& 
   using M = typename P::M;
   const R zero = P::zero();
   R a[3], b[3], c[3];
-  for (int q = 0; q < 3; ++q) {
-    a[q] = P::sub(P::set1(g.v[q][k]), pk.o[q]);
-    b[q] = P::sub(P::set1(g.v[3 + q][k]), pk.o[q]);
-    c[q] = P::sub(P::set1(g.v[6 + q][k]), pk.o[q]);
+  R ax, ay, bx, by, cx, cy, az, bz, cz;
+  bool general = !pk.uniform;
+  if (pk.uniform) {
+    // Short form. row_x holds 1 at kx, -sx at kz and an exact +0 elsewhere, so the dot
+    // a.x r.x + a.y r.y + a.z r.z rounds to a[kx] - a[kz] sx whenever that is not zero (adding
+    // a signed zero to a non-zero value is exact); a zero result could differ in its sign
+    // only, which can reach u or v, so such a triangle is redone in the general form below.
+    // az = a[kz] sz likewise; its zero sign never matters (tt is then 0 or unchanged, and a
+    // zero tt is rejected by ts <= 0 either way).
+    for (int q = 0; q < 3; ++q) {
+      const int axis = q == 0 ? pk.kx : q == 1 ? pk.ky : pk.kz;
+      a[q] = P::sub(P::set1(g.v[axis][k]), pk.op[q]);
+      b[q] = P::sub(P::set1(g.v[3 + axis][k]), pk.op[q]);
+      c[q] = P::sub(P::set1(g.v[6 + axis][k]), pk.op[q]);
+    }
+    ax = P::sub(a[0], P::mul(a[2], pk.sx));
+    ay = P::sub(a[1], P::mul(a[2], pk.sy));
+    bx = P::sub(b[0], P::mul(b[2], pk.sx));
+    by = P::sub(b[1], P::mul(b[2], pk.sy));
+    cx = P::sub(c[0], P::mul(c[2], pk.sx));
+    cy = P::sub(c[1], P::mul(c[2], pk.sy));
+    M z = P::mor(P::mor(P::mor(P::cmpeq(ax, zero), P::cmpeq(ay, zero)), P::mor(P::cmpeq(bx, zero), P::cmpeq(by, zero))),
+                 P::mor(P::cmpeq(cx, zero), P::cmpeq(cy, zero)));
+    general = P::bits(P::mand(z, act)) != 0;
+    az = P::mul(a[2], pk.sz);
+    bz = P::mul(b[2], pk.sz);
+    cz = P::mul(c[2], pk.sz);
   }
-  R ax = shear3<P>(a, pk.rx), ay = shear3<P>(a, pk.ry);
-  R bx = shear3<P>(b, pk.rx), by = shear3<P>(b, pk.ry);
-  R cx = shear3<P>(c, pk.rx), cy = shear3<P>(c, pk.ry);
+  if (general) {
+    for (int q = 0; q < 3; ++q) {
+      a[q] = P::sub(P::set1(g.v[q][k]), pk.o[q]);
+      b[q] = P::sub(P::set1(g.v[3 + q][k]), pk.o[q]);
+      c[q] = P::sub(P::set1(g.v[6 + q][k]), pk.o[q]);
+    }
+    ax = shear3<P>(a, pk.rx), ay = shear3<P>(a, pk.ry);
+    bx = shear3<P>(b, pk.rx), by = shear3<P>(b, pk.ry);
+    cx = shear3<P>(c, pk.rx), cy = shear3<P>(c, pk.ry);
+    az = shear3<P>(a, pk.rz), bz = shear3<P>(b, pk.rz), cz = shear3<P>(c, pk.rz);
+  }
   R eu = P::sub(P::mul(cx, by), P::mul(cy, bx));
   R ev = P::sub(P::mul(ax, cy), P::mul(ay, cx));
   R ew = P::sub(P::mul(bx, ay), P::mul(by, ax));
@@ -232,7 +292,6 @@ inline typename P::M lane_triangle(const TriW<8>& g, int k, const Packet<P, N>& 
   if (!P::bits(ok)) return ok;
   R det = P::add(P::add(eu, ev), ew);
   ok = P::mandn(ok, P::cmpeq(det, zero));
-  R az = shear3<P>(a, pk.rz), bz = shear3<P>(b, pk.rz), cz = shear3<P>(c, pk.rz);
   R tt = P::add(P::add(P::mul(eu, az), P::mul(ev, bz)), P::mul(ew, cz));
   // sgn = det < 0 ? -1 : 1; the product by it is exact, a flip of the sign bit.
   M dneg = P::cmplt(det, zero);
@@ -390,7 +449,7 @@ inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, 
   auto leaf = [&](std::uint32_t c, unsigned m) {
     const TriW<8>* g = groups + (c & kFirstMask);
     std::uint32_t ng = (c & ~kLeafBit) >> kGroupShift;
-    if (__builtin_popcount(m) >= kLeafLanes) {
+    if (__builtin_popcount(m) >= tLeaf) {
       if constexpr (Any) {
         pk.live &= ~leaf_any_lanes<P, N>(g, ng, pk, m);
       } else {
@@ -419,8 +478,8 @@ inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, 
   };
 
   while (true) {
-    if ((mask & (mask - 1)) == 0) {
-      single(__builtin_ctz(mask), cur);
+    if (__builtin_popcount(mask) <= tSingle) {
+      for (unsigned m = mask; m; m &= m - 1) single(__builtin_ctz(m), cur);
       if (!pk.live) return;
       goto pop;
     }
@@ -435,20 +494,20 @@ inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, 
       int nh = 0;
       for (; cm; cm &= cm - 1) {
         int k = __builtin_ctz(cm);
-        unsigned m = P::bits(P::mand(act, lane_box<P, N>(nd, k, pk, tm)));
+        unsigned m = (tLaneBox || (nd.child[k] & kLeafBit)) ? P::bits(P::mand(act, lane_box<P, N>(nd, k, pk, tm))) : mask;
         hit[nh] = Entry{nd.child[k], tnf[k], m};
         nh += m != 0;
       }
       if (nh == 0) goto pop;
       int near = 0;
       for (int j = 1; j < nh; ++j)
-        if (hit[j].tn < hit[near].tn) near = j;
+        if ((Any && tFar) ? hit[j].tn > hit[near].tn : hit[j].tn < hit[near].tn) near = j;
       // The others farthest first (insertion by decreasing entry distance).
       int base = sp;
       for (int j = 0; j < nh; ++j) {
         if (j == near) continue;
         int q = sp++;
-        while (q > base && stack[q - 1].tn < hit[j].tn) {
+        while (q > base && ((Any && tFar) ? stack[q - 1].tn > hit[j].tn : stack[q - 1].tn < hit[j].tn)) {
           stack[q] = stack[q - 1];
           --q;
         }
@@ -517,7 +576,7 @@ inline unsigned run_groups(const AccelW<8>& d, const gpu::SceneView& scene, Pack
     unsigned grp = rest;
     for (int a = 0; a < 3; ++a) grp &= (neg[a] >> l0 & 1u) ? neg[a] : ~neg[a];
     rest &= ~grp;
-    if (__builtin_popcount(grp) < kLeafLanes) {
+    if (__builtin_popcount(grp) < tGroup) {
       left |= grp;
       continue;
     }
