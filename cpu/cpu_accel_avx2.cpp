@@ -26,17 +26,24 @@ namespace {
 
 #include "cpu_accel_kernels.h"
 #include "cpu_accel_packet.h"
+#include "cpu_packet.h"
 
 namespace raio::cpu {
 
 void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
                           gpu::HitItem* hits, std::size_t n) {
-  kernels::closest_packets<Avx2V>(a, scene, rays, hits, n);
+  if (packet::tune("RT_AVX2NEW", 0))
+    packet::closest_packets<Avx2P, Avx2V>(a, scene, rays, hits, n);
+  else
+    kernels::closest_packets<Avx2V>(a, scene, rays, hits, n);
 }
 
 void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                         std::uint8_t* occluded, std::size_t n, std::size_t) {
-  kernels::any_packets<Avx2V>(a, scene, shadows, occluded, n);
+                         std::uint8_t* occluded, std::size_t n, std::size_t stride) {
+  if (packet::tune("RT_AVX2NEW", 0))
+    packet::any_packets<Avx2P, Avx2V>(a, scene, shadows, occluded, n, stride);
+  else
+    kernels::any_packets<Avx2V>(a, scene, shadows, occluded, n);
 }
 
 }  // namespace raio::cpu

@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include "cpu/cpu_intersect.h"
+#include "cpu/cpu_shade.h"
 #include "shared/stages.h"
 
 namespace raio::cpu {
@@ -177,32 +178,13 @@ class CpuBackend final : public Backend {
       if (w == rg.rays[0] || w == rg.rays[1]) out = queue_of(rg, w);
     const bool aov = target.aov && fp.sample_index == 0 && (fp.flags & gpu::RAIO_FLAG_WRITE_AOV) &&
                      std::find(p.writes.begin(), p.writes.end(), rg.aov) != p.writes.end();
-    const std::uint32_t lights = fp.light_count;
-    std::size_t next = 0;
     const std::size_t n = buf.count[q];
-    for (std::size_t i = 0; i < n; ++i) {
-      const gpu::RayItem& ray = buf.rays[q][i];
-      const gpu::HitItem& hit = buf.hits[i];
-      const std::size_t px = std::size_t(ray.pixel - fp.tile_offset);
-      if (hit.prim == gpu::RAIO_NO_HIT) {
-        if (aov && ray.depth == 0) target.aov[px] = gpu::aov_miss();
-        for (std::uint32_t l = 0; l < lights; ++l) {
-          gpu::ShadowItem& sh = buf.shadows[i * lights + l];
-          sh.tmax = 0.0f;
-          sh.radiance = glm::vec3(0.0f);
-          sh.pixel = ray.pixel;
-        }
-        continue;
-      }
-      const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
-      target.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
-      for (std::uint32_t l = 0; l < lights; ++l) buf.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-      if (aov && ray.depth == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
-      if (out >= 0) {
-        gpu::RayItem r2;
-        if (gpu::reflection_item(scene, fp, ray, s, r2)) buf.rays[out][next++] = r2;
-      }
-    }
+    ShadeTargets st;
+    st.film = target.film;
+    st.aov = aov ? target.aov : nullptr;
+    st.shadows = buf.shadows.data();
+    st.next = out >= 0 ? buf.rays[out].data() : nullptr;
+    const std::size_t next = shade_batch(scene, fp, buf.rays[q].data(), buf.hits.data(), n, st);
     if (out >= 0) buf.count[out] = next;
     return n;
   }

@@ -41,7 +41,7 @@ namespace raio::cpu::packet {
 
 using kernels::Ray;
 inline int tune(const char* n, int d) { const char* v = std::getenv(n); return v ? std::atoi(v) : d; }
-inline const int tLeaf = tune("RT_LEAF", 3), tSingle = tune("RT_SINGLE", 1), tFar = tune("RT_FAR", 1), tGroup = tune("RT_GROUP", 3), tLaneBox = tune("RT_LANEBOX", 1), tUni = tune("RT_UNI", 1);
+inline int tLeaf = tune("RT_LEAF", 3), tSingle = tune("RT_SINGLE", 1), tFar = tune("RT_FAR", 1), tGroup = tune("RT_GROUP", 3), tLaneBox = tune("RT_LANEBOX", 1), tUni = tune("RT_UNI", 1);
 
 template <class P>
 inline typename P::R shear3(const typename P::R a[3], const typename P::R row[3]) {

@@ -36,6 +36,7 @@ struct Avx2V {
 
 struct Avx2P : Avx2V {
   using M = __m256;
+  using I = __m256i;
   static unsigned bits(M m) { return unsigned(_mm256_movemask_ps(m)); }
   static M mask_of(unsigned b) {
     const __m256i lane = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
@@ -63,4 +64,24 @@ struct Avx2P : Avx2V {
     return _mm_cvtss_f32(_mm_max_ss(m, _mm_movehdup_ps(m)));
   }
   static M finite(R a) { return _mm256_cmp_ps(abs(a), _mm256_set1_ps(3.40282347e38f), _CMP_LE_OQ); }
+  static R sqrt(R a) { return _mm256_sqrt_ps(a); }
+  // Integer lanes (cpu_lanes.h).
+  static I iset1(int x) { return _mm256_set1_epi32(x); }
+  static I iadd(I a, I b) { return _mm256_add_epi32(a, b); }
+  static I isub(I a, I b) { return _mm256_sub_epi32(a, b); }
+  static I iblend(M m, I a, I b) {  // m ? b : a
+    return _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(a), _mm256_castsi256_ps(b), m));
+  }
+  static I cvtt(R a) { return _mm256_cvttps_epi32(a); }  // 0x80000000 out of range, as cvttss2si
+  static I castfi(R a) { return _mm256_castps_si256(a); }
+  static R castif(I a) { return _mm256_castsi256_ps(a); }
+  static I igather(M m, const void* base, I idx) {
+    return _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), static_cast<const int*>(base), idx,
+                                       _mm256_castps_si256(m), 4);
+  }
+  static R fgather(M m, const float* base, I idx) { return _mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, idx, m, 4); }
+  static I iload(const void* p) { return _mm256_loadu_si256(static_cast<const __m256i*>(p)); }
+  static void istore(void* p, I a) { _mm256_storeu_si256(static_cast<__m256i*>(p), a); }
+  static I imul(I a, int k) { return _mm256_mullo_epi32(a, _mm256_set1_epi32(k)); }
+  static M icmpeq(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
 };

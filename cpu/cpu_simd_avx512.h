@@ -6,6 +6,7 @@
 struct Avx512P {
   using R = __m512;
   using M = __mmask16;
+  using I = __m512i;
   static constexpr int W = 16;
   static R load(const float* p) { return _mm512_load_ps(p); }
   static void store(float* p, R a) { _mm512_store_ps(p, a); }
@@ -37,4 +38,20 @@ struct Avx512P {
   static float hmin(R a) { return _mm512_reduce_min_ps(a); }
   static float hmax(R a) { return _mm512_reduce_max_ps(a); }
   static M finite(R a) { return _mm512_cmp_ps_mask(abs(a), _mm512_set1_ps(3.40282347e38f), _CMP_LE_OQ); }
+  static R sqrt(R a) { return _mm512_sqrt_ps(a); }
+  // Integer lanes (cpu_lanes.h).
+  static I iset1(int x) { return _mm512_set1_epi32(x); }
+  static I iadd(I a, I b) { return _mm512_add_epi32(a, b); }
+  static I isub(I a, I b) { return _mm512_sub_epi32(a, b); }
+  static I iblend(M m, I a, I b) { return _mm512_mask_blend_epi32(m, a, b); }  // m ? b : a
+  static I cvtt(R a) { return _mm512_cvttps_epi32(a); }  // 0x80000000 out of range, as cvttss2si
+  static I castfi(R a) { return _mm512_castps_si512(a); }
+  static R castif(I a) { return _mm512_castsi512_ps(a); }
+  // base[idx[l]] as 32-bit words, for lanes in m (others 0).
+  static I igather(M m, const void* base, I idx) { return _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m, idx, base, 4); }
+  static R fgather(M m, const float* base, I idx) { return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, idx, base, 4); }
+  static I iload(const void* p) { return _mm512_loadu_si512(p); }
+  static void istore(void* p, I a) { _mm512_storeu_si512(p, a); }
+  static I imul(I a, int k) { return _mm512_mullo_epi32(a, _mm512_set1_epi32(k)); }
+  static M icmpeq(I a, I b) { return _mm512_cmpeq_epi32_mask(a, b); }
 };

@@ -11,44 +11,7 @@ RAIO_NAMESPACE_BEGIN
 
 RAIO_CONST float RAIO_PI = 3.14159265358979f;
 
-// wi: towards the light, wo: towards the viewer, n: unit shading normal; all unit length.
-RAIO_FN vec3 phong_brdf(RAIO_IN(Material) m, vec3 n, vec3 wi, vec3 wo) {
-  vec3 f = m.diffuse * (1.0f / RAIO_PI);
-  float c = dot(reflect(-wi, n), wo);
-  if (c > 0.0f && (m.specular.x > 0.0f || m.specular.y > 0.0f || m.specular.z > 0.0f)) {
-    float s = m.shininess;
-    // The paper skips pow() at shininess 1; pow(c, 1) == c, so the result is the same.
-    f += m.specular * ((s + 2.0f) / (2.0f * RAIO_PI) * pow(c, s));
-  }
-  return f;
-}
-
-// Incident light at p: direction towards the light, distance to it (RAIO far for
-// directional lights) and irradiance on a surface facing it (before the cosine).
-RAIO_FN vec3 light_incident(RAIO_IN(Light) l, vec3 p, RAIO_OUT(vec3) wi, RAIO_OUT(float) dist) {
-  if (l.type == RAIO_LIGHT_DIRECTIONAL) {
-    wi = -l.direction;
-    dist = 3.0e38f;
-    return l.intensity;
-  }
-  vec3 d = l.position - p;
-  float d2 = dot(d, d);
-  dist = sqrt(d2);
-  wi = d / dist;
-  float atten = 1.0f / d2;
-  if (l.range > 0.0f) {
-    // KHR_lights_punctual's recommended window: smooth cut-off at range.
-    float r = dist / l.range;
-    float r4 = r * r * r * r;
-    atten *= clamp(1.0f - r4, 0.0f, 1.0f);
-  }
-  if (l.type == RAIO_LIGHT_SPOT) {
-    float cd = dot(l.direction, -wi);
-    float t = clamp((cd - l.cos_outer) / max(l.cos_inner - l.cos_outer, 1e-4f), 0.0f, 1.0f);
-    atten *= t * t;
-  }
-  return l.intensity * atten;
-}
+// phong_brdf and light_incident, written over lane types, are in shading.h.
 
 RAIO_NAMESPACE_END
 #endif

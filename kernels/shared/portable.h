@@ -37,6 +37,20 @@ using namespace glm;
 #define RAIO_NAMESPACE_END }
 #define RAIO_STATIC_ASSERT(c, m) static_assert(c, m)
 
+// The lane types of shading.h's formulas: one lane here. cpu/cpu_shade_avx512.cpp declares
+// 16-lane types of these names in its own namespace and includes shading.h again there.
+namespace raio::gpu {
+using lane_float = float;
+using lane_int = int;
+using lane_bool = bool;
+using lane_vec3 = glm::vec3;
+template <class T>
+inline T raio_select(bool c, T a, T b) { return c ? a : b; }
+inline bool raio_any(bool c) { return c; }
+}  // namespace raio::gpu
+#define RAIO_SELECT(c, a, b) raio_select((c), (a), (b))
+#define RAIO_ANY(c) raio_any(c)
+
 #else  // GLSL
 
 #extension GL_EXT_scalar_block_layout : require
@@ -51,6 +65,12 @@ using namespace glm;
 #define RAIO_NAMESPACE_BEGIN
 #define RAIO_NAMESPACE_END
 #define RAIO_STATIC_ASSERT(c, m)
+#define lane_float float
+#define lane_int int
+#define lane_bool bool
+#define lane_vec3 vec3
+#define RAIO_SELECT(c, a, b) ((c) ? (a) : (b))
+#define RAIO_ANY(c) (c)
 
 #endif
 

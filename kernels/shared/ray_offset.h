@@ -11,16 +11,7 @@ RAIO_CONST float RAIO_OFFSET_ORIGIN = 1.0f / 32.0f;
 RAIO_CONST float RAIO_OFFSET_FLOAT_SCALE = 1.0f / 65536.0f;
 RAIO_CONST float RAIO_OFFSET_INT_SCALE = 256.0f;
 
-RAIO_FN float offset_component(float p, float n) {
-  int of_i = int(RAIO_OFFSET_INT_SCALE * n);
-  float p_i = intBitsToFloat(floatBitsToInt(p) + ((p < 0.0f) ? -of_i : of_i));
-  return abs(p) < RAIO_OFFSET_ORIGIN ? p + RAIO_OFFSET_FLOAT_SCALE * n : p_i;
-}
-
-// n: unit geometric normal on the side the new ray leaves from.
-RAIO_FN vec3 offset_ray_origin(vec3 p, vec3 n) {
-  return vec3(offset_component(p.x, n.x), offset_component(p.y, n.y), offset_component(p.z, n.z));
-}
+// offset_component and offset_ray_origin, written over lane types, are in shading.h.
 
 RAIO_NAMESPACE_END
 #endif

@@ -10,6 +10,7 @@
 #include "ray_offset.h"
 #include "rng.h"
 #include "scene_access.h"
+#include "shading.h"
 #include "traverse.h"
 
 RAIO_NAMESPACE_BEGIN
@@ -43,22 +44,11 @@ RAIO_FN SurfacePoint surface_at(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_
                                 RAIO_IN(HitItem) hit) {
   Triangle tri = RAIO_TRIANGLE(hit.prim);
   SurfacePoint s;
-  float w = 1.0f - hit.u - hit.v;
-  // Barycentric position, not origin + t dir: its error does not grow with the distance the
-  // ray travelled (Wachter & Binder).
-  s.p = tri.v0 * w + tri.v1 * hit.u + tri.v2 * hit.v;
-  vec3 ng = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-  if (dot(ng, ray.dir) > 0.0f) ng = -ng;
-  s.ng = ng;
-  s.ns = ng;
+  s.p = hit_geometry(tri.v0, tri.v1, tri.v2, hit.u, hit.v, ray.dir, s.ng);
+  s.ns = s.ng;
   if ((fp.flags & RAIO_FLAG_HAS_NORMALS) != 0u) {
     TriangleNormals tn = RAIO_NORMALS(tri.id);
-    vec3 ns = tn.n0 * w + tn.n1 * hit.u + tn.n2 * hit.v;
-    float len2 = dot(ns, ns);
-    if (len2 > 0.0f) {
-      ns = ns * inversesqrt(len2);
-      s.ns = (dot(ns, ng) < 0.0f) ? -ns : ns;
-    }
+    s.ns = shading_normal(tn.n0, tn.n1, tn.n2, hit.u, hit.v, s.ng);
   }
   s.material = tri.material;
   s.id = tri.id;
@@ -78,24 +68,9 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
   ShadowItem sh;
   sh.pixel = ray.pixel;
   sh.pad = 0u;
-  sh.radiance = vec3(0.0f);
-  sh.tmax = 0.0f;
-  sh.origin = s.p;
-  sh.dir = vec3(0.0f, 0.0f, 1.0f);
-  Light l = RAIO_LIGHT(li);
-  vec3 wi;
-  float dist;
-  vec3 e = light_incident(l, s.p, wi, dist);
-  float cos_s = dot(s.ns, wi);
-  if (cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f) return sh;
-  vec3 f = phong_brdf(RAIO_MATERIAL(s.material), s.ns, wi, -ray.dir);
-  vec3 rad = ray.throughput * f * e * cos_s;
-  if (rad.x <= 0.0f && rad.y <= 0.0f && rad.z <= 0.0f) return sh;
-  sh.origin = offset_ray_origin(s.p, s.ng);
-  sh.dir = wi;
-  // Stop short of a point light by a relative margin: nothing lies behind it that matters.
-  sh.tmax = (l.type == RAIO_LIGHT_DIRECTIONAL) ? RAIO_FAR : dist * 0.9999f;
-  sh.radiance = rad;
+  Material m = RAIO_MATERIAL(s.material);
+  shadow_ray(RAIO_LIGHT(li), s.p, s.ng, s.ns, ray.dir, ray.throughput, m.diffuse, m.specular, m.shininess, sh.origin,
+             sh.dir, sh.tmax, sh.radiance);
   return sh;
 }
 

@@ -1,0 +1,50 @@
+// The one-item form of the shade stage (the shared stage bodies, exactly what the GLSL shade
+// kernel runs) and the choice of form.
+#include "cpu_shade.h"
+
+#include "cpu_intersect.h"
+#include "kernels/shared/stages.h"
+
+namespace raio::cpu {
+
+namespace {
+
+std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                        const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
+  const std::uint32_t lights = fp.light_count;
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const gpu::RayItem& ray = rays[i];
+    const gpu::HitItem& hit = hits[i];
+    const std::size_t px = std::size_t(ray.pixel - fp.tile_offset);
+    if (hit.prim == gpu::RAIO_NO_HIT) {
+      if (t.aov && ray.depth == 0) t.aov[px] = gpu::aov_miss();
+      for (std::uint32_t l = 0; l < lights; ++l) {
+        gpu::ShadowItem& sh = t.shadows[i * lights + l];
+        sh.tmax = 0.0f;
+        sh.radiance = glm::vec3(0.0f);
+        sh.pixel = ray.pixel;
+      }
+      continue;
+    }
+    const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+    t.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
+    for (std::uint32_t l = 0; l < lights; ++l) t.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
+    if (t.aov && ray.depth == 0) t.aov[px] = gpu::aov_item(scene, hit, s);
+    if (t.next) {
+      gpu::RayItem r2;
+      if (gpu::reflection_item(scene, fp, ray, s, r2)) t.next[next++] = r2;
+    }
+  }
+  return next;
+}
+
+}  // namespace
+
+std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                        const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes) {
+  if (lanes != 1 && cpu_has_avx512()) return shade_batch_avx512(scene, fp, rays, hits, n, t);
+  return shade_items(scene, fp, rays, hits, n, t);
+}
+
+}  // namespace raio::cpu

@@ -1,0 +1,30 @@
+// The CPU shade stage over a batch of rays and their hits: the ambient term into the film, one
+// shadow slot per light (slot = ray * light_count + light), the AOV of camera rays, the mirror
+// rays of the next bounce. The AVX-512 form (cpu_shade_avx512.cpp) shades 16 items at once over
+// SoA lanes with the formulas of kernels/shared/shading.h; both produce the same bits.
+#pragma once
+#include <cstddef>
+
+#include <glm/glm.hpp>
+
+#include "kernels/shared/layout.h"
+#include "kernels/shared/scene_access.h"
+
+namespace raio::cpu {
+
+struct ShadeTargets {
+  glm::vec4* film = nullptr;           // the tile's film, indexed by pixel - fp.tile_offset
+  gpu::AovItem* aov = nullptr;         // null: this pass writes no AOV (else camera rays write it)
+  gpu::ShadowItem* shadows = nullptr;  // n * fp.light_count slots
+  gpu::RayItem* next = nullptr;        // null: no mirror rays are queued
+};
+
+// Returns the number of mirror rays written to t.next. lanes: 0 picks the widest form the CPU
+// runs (16 with AVX-512), 1 forces the one-item-at-a-time form (tests compare the two).
+std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                        const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes = 0);
+
+std::size_t shade_batch_avx512(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                               const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t);
+
+}  // namespace raio::cpu

@@ -1,0 +1,163 @@
+// The 16-lane shade stage (cpu/cpu_shade_avx512.cpp: shading.h's formulas on SIMD lane types)
+// against the one-item stage bodies, bit for bit: film additions, every shadow slot, the AOV and
+// the mirror rays, on scenes that reach every branch of the formulas (one and two point lights,
+// a spot light with a range window, a directional light, specular lobes, vertex normals,
+// mirrors at depth > 0 with throughput, ambient light, misses mixed with hits in every lane
+// position, batches that are not a multiple of 16).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "cpu/cpu_intersect.h"
+#include "cpu/cpu_shade.h"
+#include "engine/camera_setup.h"
+#include "engine/prepared_scene.h"
+#include "kernels/shared/stages.h"
+#include "scenes/scene_source.h"
+
+namespace raio {
+namespace {
+
+struct Frame {
+  PreparedScene prep;
+  gpu::SceneView view;
+  gpu::FrameParams fp{};
+  std::vector<gpu::RayItem> rays;
+  std::vector<gpu::HitItem> hits;
+};
+
+Frame make_frame(const Scene& scene, std::uint32_t side, glm::vec3 ambient) {
+  Frame f;
+  f.prep = prepare_scene(scene, Accel::bvh);
+  CameraDesc desc = scene.cameras.empty() ? auto_frame(scene.bounds) : scene.cameras.front();
+  gpu::Camera cam = make_camera(desc, side, side);
+  if (f.prep.lights.empty()) f.prep.lights.push_back(default_light(scene.bounds, cam));
+  f.view = gpu::SceneView{f.prep.triangles.data(), f.prep.nodes.data(),
+                          f.prep.normals.empty() ? nullptr : f.prep.normals.data(), f.prep.materials.data(),
+                          f.prep.lights.data()};
+  gpu::FrameParams& fp = f.fp;
+  fp.width = fp.height = side;
+  fp.spp = 1;
+  fp.tile_pixels = side * side;
+  fp.light_count = std::uint32_t(f.prep.lights.size());
+  fp.triangle_count = std::uint32_t(f.prep.triangles.size());
+  fp.node_count = std::uint32_t(f.prep.nodes.size());
+  fp.flags = gpu::RAIO_FLAG_USE_BVH | gpu::RAIO_FLAG_WRITE_AOV |
+             (f.prep.normals.empty() ? 0u : gpu::RAIO_FLAG_HAS_NORMALS);
+  fp.max_depth = 4;
+  fp.ambient = ambient;
+  for (std::uint32_t i = 0; i < fp.tile_pixels; ++i) f.rays.push_back(gpu::raygen_item(fp, cam, i));
+  f.hits.resize(f.rays.size());
+  cpu::intersect_batch(f.view, fp, f.rays.data(), f.hits.data(), f.hits.size());
+  return f;
+}
+
+struct Out {
+  std::vector<glm::vec4> film;
+  std::vector<gpu::AovItem> aov;
+  std::vector<gpu::ShadowItem> shadows;
+  std::vector<gpu::RayItem> next;
+  std::size_t next_count = 0;
+};
+
+// Shades f.rays[lo, lo + n) with the given form into buffers pre-filled with the same noise
+// (so a slot or pixel that one form writes and the other does not shows up).
+Out shade(const Frame& f, int lanes, std::size_t batch) {
+  Out o;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  o.film.resize(f.fp.tile_pixels);
+  for (auto& p : o.film) p = glm::vec4(u(rng), u(rng), u(rng), u(rng));
+  o.aov.resize(f.fp.tile_pixels);
+  std::memset(o.aov.data(), 0x5a, o.aov.size() * sizeof(gpu::AovItem));
+  o.shadows.resize(f.rays.size() * f.fp.light_count);
+  std::memset(o.shadows.data(), 0x6b, o.shadows.size() * sizeof(gpu::ShadowItem));
+  o.next.resize(f.rays.size());
+  for (std::size_t lo = 0; lo < f.rays.size(); lo += batch) {
+    std::size_t n = std::min(batch, f.rays.size() - lo);
+    cpu::ShadeTargets t{o.film.data(), o.aov.data(), o.shadows.data() + lo * f.fp.light_count,
+                        o.next.data() + o.next_count};
+    o.next_count += cpu::shade_batch(f.view, f.fp, f.rays.data() + lo, f.hits.data() + lo, n, t, lanes);
+  }
+  return o;
+}
+
+template <class T>
+std::size_t differ(const std::vector<T>& a, const std::vector<T>& b, std::size_t n) {
+  std::size_t d = 0;
+  for (std::size_t i = 0; i < n; ++i) d += std::memcmp(&a[i], &b[i], sizeof(T)) != 0;
+  return d;
+}
+
+void compare(const Frame& f, const char* what) {
+  if (!cpu::cpu_has_avx512()) GTEST_SKIP() << "no AVX-512: only the one-item form runs here";
+  for (std::size_t batch : {std::size_t(2048), std::size_t(37)}) {
+    Out a = shade(f, 1, batch), b = shade(f, 0, batch);
+    EXPECT_EQ(differ(a.film, b.film, a.film.size()), 0u) << what << " film, batch " << batch;
+    EXPECT_EQ(differ(a.aov, b.aov, a.aov.size()), 0u) << what << " aov";
+    EXPECT_EQ(differ(a.shadows, b.shadows, a.shadows.size()), 0u) << what << " shadow slots";
+    ASSERT_EQ(a.next_count, b.next_count) << what;
+    EXPECT_EQ(differ(a.next, b.next, a.next_count), 0u) << what << " mirror rays";
+  }
+}
+
+TEST(CpuShade, PaperF9WithAmbientAndSpecular) {
+  Frame f = make_frame(load_scene_spec("paper:f9"), 96, glm::vec3(0.3f));
+  compare(f, "paper:f9");
+}
+
+TEST(CpuShade, MirrorRoomBounces) {
+  Frame f = make_frame(load_scene_spec(std::string(RAIO_SOURCE_DIR) + "/scenes/mirror_room.gltf"), 96, glm::vec3(0));
+  // Trace one bounce, then shade the mirror rays (depth 1, throughput from the mirror).
+  Out o = shade(f, 1, 4096);
+  ASSERT_GT(o.next_count, 100u);
+  Frame g = f;
+  g.rays.assign(o.next.begin(), o.next.begin() + std::ptrdiff_t(o.next_count));
+  g.hits.resize(g.rays.size());
+  cpu::intersect_batch(g.view, g.fp, g.rays.data(), g.hits.data(), g.hits.size());
+  compare(f, "mirror room camera rays");
+  compare(g, "mirror room bounce 1");
+}
+
+TEST(CpuShade, TwoLightTerrain) {
+  Frame f = make_frame(load_scene_spec("gen:terrain:20000"), 96, glm::vec3(0));
+  compare(f, "gen:terrain");
+}
+
+// Vertex normals, a spot light with a range window, a directional light and a point light.
+TEST(CpuShade, NormalsSpotRangeDirectional) {
+  Scene s = load_scene_spec("gen:sphere:5000");
+  s.normals.resize(s.triangles.size());
+  const glm::vec3 c(0.0f, 1.2f, 0.0f);
+  for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+    const gpu::Triangle& t = s.triangles[i];
+    // Radial normals, one of them zero on a few triangles (the ng fallback).
+    s.normals[i] = {glm::normalize(t.v0 - c), glm::normalize(t.v1 - c), i % 97 == 0 ? glm::vec3(0) : glm::normalize(t.v2 - c)};
+  }
+  for (auto& m : s.materials) {
+    m.specular = glm::vec3(0.4f, 0.2f, 0.0f);
+    m.shininess = 12.0f;
+  }
+  gpu::Light spot{};
+  spot.type = gpu::RAIO_LIGHT_SPOT;
+  spot.position = {2.0f, 4.0f, 2.0f};
+  spot.direction = glm::normalize(c - spot.position);
+  spot.intensity = glm::vec3(30.0f);
+  spot.range = 6.0f;
+  spot.cos_inner = 0.97f;
+  spot.cos_outer = 0.9f;
+  gpu::Light sun{};
+  sun.type = gpu::RAIO_LIGHT_DIRECTIONAL;
+  sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.2f));
+  sun.intensity = glm::vec3(1.5f, 1.4f, 1.2f);
+  s.lights.push_back(spot);
+  s.lights.push_back(sun);
+  Frame f = make_frame(s, 96, glm::vec3(0.05f));
+  ASSERT_TRUE(f.fp.flags & gpu::RAIO_FLAG_HAS_NORMALS);
+  compare(f, "normals, spot, range, directional");
+}
+
+}  // namespace
+}  // namespace raio
