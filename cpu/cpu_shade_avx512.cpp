@@ -135,10 +135,25 @@ std::size_t shade_batch_avx512(const gpu::SceneView& scene, const gpu::FramePara
       ns = gpu::lanes::shading_normal(gather_3(hit, scene.normals, nidx, 0), gather_3(hit, scene.normals, nidx, 3),
                                       gather_3(hit, scene.normals, nidx, 6), u, v, ng);
     }
-    const P::I midx = P::imul(mat, kMatWords);
-    const V3 kd = gather_3(hit, scene.materials, midx, 0), ks = gather_3(hit, scene.materials, midx, 4),
-             amb = gather_3(hit, scene.materials, midx, 8);
-    const F shin = gather_f(hit, scene.materials, midx, 3);
+    // One material for the whole group is the common case: broadcast it instead of gathering.
+    alignas(64) std::uint32_t mats[W];
+    P::istore(mats, mat);
+    const std::uint32_t m0 = mats[__builtin_ctz(hit_bits)];
+    V3 kd, ks, amb;
+    F shin;
+    if ((P::bits(P::icmpeq(mat, P::iset1(int(m0)))) & hit_bits) == hit_bits) {
+      const gpu::Material& m = scene.materials[m0];
+      kd = V3(m.diffuse);
+      ks = V3(m.specular);
+      amb = V3(m.ambient);
+      shin = F(m.shininess);
+    } else {
+      const P::I midx = P::imul(mat, kMatWords);
+      kd = gather_3(hit, scene.materials, midx, 0);
+      ks = gather_3(hit, scene.materials, midx, 4);
+      amb = gather_3(hit, scene.materials, midx, 8);
+      shin = gather_f(hit, scene.materials, midx, 3);
+    }
     // shade_ambient: throughput * material ambient * the frame's ambient light.
     const Lanes3 ambient(thr * amb * V3(fp.ambient));
     for (unsigned m = hit_bits; m; m &= m - 1) {
@@ -165,9 +180,8 @@ std::size_t shade_batch_avx512(const gpu::SceneView& scene, const gpu::FramePara
     }
     if (t.aov || t.next) {
       const Lanes3 p3(p), ng3(ng), ns3(ns);
-      alignas(64) std::uint32_t ids[W], mats[W];
+      alignas(64) std::uint32_t ids[W];
       P::istore(ids, id);
-      P::istore(mats, mat);
       for (unsigned m = hit_bits; m; m &= m - 1) {
         const int l = __builtin_ctz(m);
         const gpu::SurfacePoint s{p3[l], ng3[l], ns3[l], mats[l], ids[l]};

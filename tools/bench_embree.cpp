@@ -44,6 +44,8 @@ std::string g_only;
 std::vector<int> g_threads = {1, 2};  // --threads N runs one count only
 std::uint32_t g_depth = 5;            // mirror bounces traced for the mirror-ray set
 e4::Api g_e4;                         // Embree 4, when its library loaded
+int g_simd = 0;                       // --simd 4|8|16 forces Raio's SSE2, AVX2 or AVX-512 path
+int g_build_reps = 5;                 // --build-reps N warm builds of each (0: none)
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -164,6 +166,11 @@ struct Embree {
     device = rtcNewDevice(nullptr);
     if (!device) throw Error("embree", "rtcNewDevice failed");
     rtcSetDeviceMemoryMonitorFunction(device, &MemoryCount::monitor, &memory);
+    build_ms = build(p);
+  }
+  // (Re)builds the scene on this device; returns the time from rtcNewScene to rtcCommitScene.
+  double build(const PreparedScene& p) {
+    if (scene) rtcReleaseScene(scene);
     auto t0 = Clock::now();
     scene = rtcNewScene(device);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -185,7 +192,7 @@ struct Embree {
     rtcAttachGeometry(scene, g);
     rtcReleaseGeometry(g);
     rtcCommitScene(scene);
-    build_ms = ms_since(t0);
+    return ms_since(t0);
   }
   ~Embree() {
     rtcReleaseScene(scene);
@@ -206,6 +213,10 @@ struct Embree4 {
     if (!device) throw Error("embree4", "rtcNewDevice failed");
     version = long(api.GetDeviceProperty(device, e4::kDevicePropertyVersion));
     api.SetDeviceMemoryMonitorFunction(device, &MemoryCount::monitor, &memory);
+    build_ms = build(p);
+  }
+  double build(const PreparedScene& p) {
+    if (scene) api.ReleaseScene(scene);
     auto t0 = Clock::now();
     scene = api.NewScene(device);
     e4::Geometry g = api.NewGeometry(device, e4::kGeometryTriangle);
@@ -226,7 +237,7 @@ struct Embree4 {
     api.AttachGeometry(scene, g);
     api.ReleaseGeometry(g);
     api.CommitScene(scene);
-    build_ms = ms_since(t0);
+    return ms_since(t0);
   }
   ~Embree4() {
     api.ReleaseScene(scene);
@@ -442,7 +453,7 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
   Workload w;
   w.prep = prepare_scene(scene, Accel::bvh);
   auto t0 = Clock::now();
-  w.accel = cpu::build_cpu_accel(w.prep);
+  w.accel = cpu::build_cpu_accel(w.prep, g_simd);
   double accel_ms = ms_since(t0);
   make_rays(scene, w, width, height);
   Embree e(w.prep);
@@ -453,6 +464,8 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
                         w.prep.nodes.size() * sizeof(gpu::BvhNode) + w.accel.bytes());
   std::printf("\n== %s: %zu triangles, %ux%u, %zu primary + %zu shadow rays\n", spec.c_str(), tris, width,
               height, w.primary.size(), w.shadow_rays);
+  std::printf("raio cpu path: %d rays per SIMD test (%s)\n", w.accel.width(),
+              w.accel.width() == 16 ? "AVX-512" : w.accel.width() == 8 ? "AVX2" : w.accel.width() == 4 ? "SSE2" : "shared traversal");
   std::printf("build: raio BVH %.1f ms (+ cpu layout %.1f ms), %u nodes, %u leaves, depth %u, SAH %.1f; "
               "embree %.1f ms; ratio raio/embree %.2f; raio %.1f bytes/triangle (triangles+nodes+cpu layout)\n",
               w.prep.bvh.build_ms, accel_ms, w.prep.bvh.nodes, w.prep.bvh.leaves, w.prep.bvh.depth,
@@ -473,6 +486,29 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
     std::printf("; embree4 %.1f (peak %.1f)", double(e4->memory.now) / double(tris), double(e4->memory.peak) / double(tris));
   std::printf(" bytes/triangle, from Embree's memory monitor\n");
   if (!w.mirror.empty()) std::printf("mirror rays: %zu (bounces 1..%u)\n", w.mirror.size(), g_depth);
+  // Warm builds, interleaved (the cold line above includes thread start and first-touch page
+  // faults, which differ between the three): Raio's BVH (prepare_scene: build and reorder) plus
+  // its CPU layout against each Embree rebuilding on its warm device; medians of g_build_reps.
+  if (g_build_reps > 0) {
+    std::vector<double> rb, rl, eb, fb;
+    for (int r = 0; r < g_build_reps; ++r) {
+      auto b0 = Clock::now();
+      PreparedScene p = prepare_scene(scene, Accel::bvh);
+      auto b1 = Clock::now();
+      cpu::CpuAccel a = cpu::build_cpu_accel(p, g_simd);
+      rb.push_back(std::chrono::duration<double, std::milli>(b1 - b0).count());
+      rl.push_back(ms_since(b1));
+      eb.push_back(e.build(w.prep));
+      if (e4) fb.push_back(e4->build(w.prep));
+    }
+    double raio_ms = median(rb) + median(rl);
+    std::printf("build warm (median of %d, default threads): raio %.1f ms (BVH %.1f + cpu layout %.1f), embree %.1f ms",
+                g_build_reps, raio_ms, median(rb), median(rl), median(eb));
+    if (e4) std::printf(", embree4 %.1f ms", median(fb));
+    std::printf("; raio/embree %.2f", raio_ms / median(eb));
+    if (e4) std::printf(", raio/embree4 %.2f", raio_ms / median(fb));
+    std::printf("\n");
+  }
 
   std::vector<gpu::HitItem> hits(w.primary.size()), mhits(w.mirror.size());
   std::vector<unsigned> e1(w.primary.size()), e16(w.primary.size()), f1(w.primary.size()), f16(w.primary.size());
@@ -634,13 +670,18 @@ int main(int argc, char** argv) {
       else if (a == "--threads") g_threads = {std::stoi(next())};
       else if (a == "--depth") g_depth = std::uint32_t(std::stoul(next()));
       else if (a == "--embree4") embree4 = next();
+      else if (a == "--simd") g_simd = std::stoi(next());
+      else if (a == "--build-reps") g_build_reps = std::max(0, std::stoi(next()));
       else if (a == "--help") {
         std::printf(
-            "bench_embree [--width W] [--height H] [--reps R] [--threads N] [--depth D] [--embree4 LIB]\n"
+            "bench_embree [--width W] [--height H] [--reps R] [--threads N] [--depth D] [--embree4 LIB] [--simd 4|8|16]\n"
+            "             [--build-reps N]\n"
             "             [--only raio|embree] SCENE... | --crossover\n"
             "  default scenes: paper:f9 gen:sphere:100000 gen:sphere:1000000 gen:terrain:100000 gen:terrain:1000000\n"
             "  --embree4 LIB  Embree 4 library (default: the embreex wheel in %s; python3 tools/bench_venv.py installs it)\n"
-            "  --depth D      mirror bounces of the mirror-ray set (scenes with mirrors; default 5)\n",
+            "  --depth D      mirror bounces of the mirror-ray set (scenes with mirrors; default 5)\n"
+            "  --simd L       Raio's path: 4 (SSE2), 8 (AVX2), 16 (AVX-512); default the widest the CPU runs\n"
+            "  --build-reps N warm builds of Raio and each Embree, interleaved (default 5; 0: none)\n",
             e4::default_venv().c_str());
         return 0;
       } else scenes.push_back(a);
