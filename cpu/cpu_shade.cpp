@@ -2,7 +2,10 @@
 // kernel runs) and the choice of form.
 #include "cpu_shade.h"
 
+#include <string>
+
 #include "cpu_intersect.h"
+#include "engine/error.h"
 #include "kernels/shared/stages.h"
 
 namespace raio::cpu {
@@ -43,7 +46,11 @@ std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp,
 
 std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes) {
-  if (lanes != 1 && cpu_has_avx512()) return shade_batch_avx512(scene, fp, rays, hits, n, t);
+  if (lanes == 0) lanes = cpu_has_avx512() ? 16 : cpu_has_avx2() ? 8 : 1;
+  if ((lanes == 16 && !cpu_has_avx512()) || (lanes == 8 && !cpu_has_avx2()) || (lanes != 1 && lanes != 8 && lanes != 16))
+    throw Error("cpu shade", std::to_string(lanes) + " lanes are not available on this CPU");
+  if (lanes == 16) return shade_batch_avx512(scene, fp, rays, hits, n, t);
+  if (lanes == 8) return shade_batch_avx2(scene, fp, rays, hits, n, t);
   return shade_items(scene, fp, rays, hits, n, t);
 }
 

@@ -1,7 +1,8 @@
 // The CPU shade stage over a batch of rays and their hits: the ambient term into the film, one
 // shadow slot per light (slot = ray * light_count + light), the AOV of camera rays, the mirror
-// rays of the next bounce. The AVX-512 form (cpu_shade_avx512.cpp) shades 16 items at once over
-// SoA lanes with the formulas of kernels/shared/shading.h; both produce the same bits.
+// rays of the next bounce. The SIMD forms (cpu_shade_lanes.h: 16 items at once with AVX-512, 8
+// with AVX2) shade over SoA lanes with the formulas of kernels/shared/shading.h; every form
+// produces the same bits.
 #pragma once
 #include <cstddef>
 
@@ -20,11 +21,14 @@ struct ShadeTargets {
 };
 
 // Returns the number of mirror rays written to t.next. lanes: 0 picks the widest form the CPU
-// runs (16 with AVX-512), 1 forces the one-item-at-a-time form (tests compare the two).
+// runs, 1 forces the one-item-at-a-time form, 8 the AVX2 one, 16 the AVX-512 one (tests compare
+// them; raio::Error where the CPU lacks the ISA).
 std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes = 0);
 
 std::size_t shade_batch_avx512(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                                const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t);
+std::size_t shade_batch_avx2(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                             const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t);
 
 }  // namespace raio::cpu

@@ -1,5 +1,5 @@
-// The 16-lane shade stage (cpu/cpu_shade_avx512.cpp: shading.h's formulas on SIMD lane types)
-// against the one-item stage bodies, bit for bit: film additions, every shadow slot, the AOV and
+// The 16-lane (AVX-512) and 8-lane (AVX2) shade stages (cpu/cpu_shade_lanes.h: shading.h's
+// formulas on SIMD lane types) against the one-item stage bodies, bit for bit: film additions, every shadow slot, the AOV and
 // the mirror rays, on scenes that reach every branch of the formulas (one and two point lights,
 // a spot light with a range window, a directional light, specular lobes, vertex normals,
 // mirrors at depth > 0 with throughput, ambient light, misses mixed with hits in every lane
@@ -92,15 +92,19 @@ std::size_t differ(const std::vector<T>& a, const std::vector<T>& b, std::size_t
 }
 
 void compare(const Frame& f, const char* what) {
-  if (!cpu::cpu_has_avx512()) GTEST_SKIP() << "no AVX-512: only the one-item form runs here";
-  for (std::size_t batch : {std::size_t(2048), std::size_t(37)}) {
-    Out a = shade(f, 1, batch), b = shade(f, 0, batch);
-    EXPECT_EQ(differ(a.film, b.film, a.film.size()), 0u) << what << " film, batch " << batch;
-    EXPECT_EQ(differ(a.aov, b.aov, a.aov.size()), 0u) << what << " aov";
-    EXPECT_EQ(differ(a.shadows, b.shadows, a.shadows.size()), 0u) << what << " shadow slots";
-    ASSERT_EQ(a.next_count, b.next_count) << what;
-    EXPECT_EQ(differ(a.next, b.next, a.next_count), 0u) << what << " mirror rays";
-  }
+  std::vector<int> forms;
+  if (cpu::cpu_has_avx2()) forms.push_back(8);
+  if (cpu::cpu_has_avx512()) forms.push_back(16);
+  if (forms.empty()) GTEST_SKIP() << "no AVX2: only the one-item form runs here";
+  for (int lanes : forms)
+    for (std::size_t batch : {std::size_t(2048), std::size_t(37)}) {
+      Out a = shade(f, 1, batch), b = shade(f, lanes, batch);
+      EXPECT_EQ(differ(a.film, b.film, a.film.size()), 0u) << what << " film, " << lanes << " lanes, batch " << batch;
+      EXPECT_EQ(differ(a.aov, b.aov, a.aov.size()), 0u) << what << " aov, " << lanes << " lanes";
+      EXPECT_EQ(differ(a.shadows, b.shadows, a.shadows.size()), 0u) << what << " shadow slots, " << lanes << " lanes";
+      ASSERT_EQ(a.next_count, b.next_count) << what;
+      EXPECT_EQ(differ(a.next, b.next, a.next_count), 0u) << what << " mirror rays, " << lanes << " lanes";
+    }
 }
 
 TEST(CpuShade, PaperF9WithAmbientAndSpecular) {

@@ -1,0 +1,62 @@
+// The shade stage 8 items at a time on AVX2 (cpu_shade_lanes.h over Avx2P). Only this file is compiled for
+// AVX2 (a target pragma); shading.h is included a second time below, inside this file's own
+// namespace, for the lane types; everything included before the pragma stays baseline code.
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "cpu_shade.h"
+#include "kernels/shared/stages.h"
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+// GCC 12's intrinsic headers build some operations from _mm*_undefined_*(), which it then reports
+// as "(may be) used uninitialized" wherever they are inlined (GCC bug 105593): not our code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+// GCC checks the ABI of the lane types' friend functions as if the target pragma were off (their
+// bodies are compiled for it): the warning is about passing vectors by value between
+// translation units, which these internal, inlined functions never do.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace raio::cpu {
+namespace {
+
+#include "cpu_simd_avx2.h"
+#include "cpu_lanes.h"
+
+}  // namespace
+}  // namespace raio::cpu
+
+namespace raio::gpu {
+namespace {
+namespace lanes {
+
+using lane_float = raio::cpu::LaneFloat<raio::cpu::Avx2P>;
+using lane_int = raio::cpu::LaneInt<raio::cpu::Avx2P>;
+using lane_bool = raio::cpu::LaneBool<raio::cpu::Avx2P>;
+using lane_vec3 = raio::cpu::LaneVec3<raio::cpu::Avx2P>;
+#define RAIO_SHADING_LANES
+#include "kernels/shared/shading.h"
+#undef RAIO_SHADING_LANES
+
+}  // namespace lanes
+}  // namespace
+}  // namespace raio::gpu
+
+#include "cpu_shade_lanes.h"
+
+namespace raio::cpu {
+
+std::size_t shade_batch_avx2(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                             const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
+  return shade_lanes<Avx2P>(scene, fp, rays, hits, n, t);
+}
+
+}  // namespace raio::cpu
+
+// No pop of the target and diagnostic pragmas: the lane types' friend functions are
+// instantiated at the end of the file, and must be compiled (and warned about) as above.

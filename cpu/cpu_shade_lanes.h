@@ -1,0 +1,161 @@
+// The shade stage P::W items at a time: rays, hits, triangles, normals and materials gathered
+// into SoA lanes, kernels/shared/shading.h's formulas (hit_geometry, shading_normal, shadow_ray
+// with light_incident and phong_brdf) run on the lane types of cpu_lanes.h: the very formulas
+// the one-item form and the GLSL shade kernel run. Misses, the AOV and mirror rays (rare or
+// per-pixel bookkeeping) take the one-item stage bodies lane by lane, fed the lanes' own surface
+// point. Included by cpu_shade_avx512.cpp and cpu_shade_avx2.cpp after their policies, lane types
+// and their second inclusion of shading.h in raio::gpu::(anonymous)::lanes.
+#pragma once
+
+namespace raio::cpu {
+namespace {
+
+template <class P>
+LaneFloat<P> gather_f(typename P::M m, const void* base, typename P::I idx, int word) {
+  return LaneFloat<P>(P::fgather(m, static_cast<const float*>(base) + word, idx));
+}
+template <class P>
+LaneVec3<P> gather_3(typename P::M m, const void* base, typename P::I idx, int word) {
+  return LaneVec3<P>(gather_f<P>(m, base, idx, word), gather_f<P>(m, base, idx, word + 1),
+                     gather_f<P>(m, base, idx, word + 2));
+}
+
+template <class P>
+struct Lanes3 {
+  static constexpr int W = P::W;
+  alignas(64) float c[3][W];
+  explicit Lanes3(const LaneVec3<P>& v) {
+    P::store(c[0], v.x.v);
+    P::store(c[1], v.y.v);
+    P::store(c[2], v.z.v);
+  }
+  glm::vec3 operator[](int l) const { return glm::vec3(c[0][l], c[1][l], c[2][l]); }
+};
+
+// The one-item form's miss: the AOV of a camera ray, empty shadow slots.
+void miss(const gpu::FrameParams& fp, const gpu::RayItem& ray, std::size_t i, const ShadeTargets& t) {
+  if (t.aov && ray.depth == 0) t.aov[ray.pixel - fp.tile_offset] = gpu::aov_miss();
+  for (std::uint32_t l = 0; l < fp.light_count; ++l) {
+    gpu::ShadowItem& sh = t.shadows[i * fp.light_count + l];
+    sh.tmax = 0.0f;
+    sh.radiance = glm::vec3(0.0f);
+    sh.pixel = ray.pixel;
+  }
+}
+
+// The shade stage over P::W items at a time (see cpu_shade.h).
+template <class P>
+std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                        const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
+  using F = LaneFloat<P>;
+  using V3 = LaneVec3<P>;
+  using M = typename P::M;
+  using I = typename P::I;
+  constexpr int W = P::W;
+  constexpr int kRayWords = sizeof(gpu::RayItem) / 4, kHitWords = sizeof(gpu::HitItem) / 4;
+  constexpr int kTriWords = sizeof(gpu::Triangle) / 4, kNormWords = sizeof(gpu::TriangleNormals) / 4;
+  constexpr int kMatWords = sizeof(gpu::Material) / 4;
+  static_assert(offsetof(gpu::RayItem, dir) == 16 && offsetof(gpu::RayItem, throughput) == 32);
+  static_assert(offsetof(gpu::HitItem, u) == 4 && offsetof(gpu::HitItem, prim) == 12);
+  static_assert(offsetof(gpu::Triangle, id) == 12 && offsetof(gpu::Triangle, material) == 28);
+  static_assert(offsetof(gpu::Material, shininess) == 12 && offsetof(gpu::Material, specular) == 16 &&
+                offsetof(gpu::Material, ambient) == 32);
+  const std::uint32_t lights = fp.light_count;
+  const bool normals = (fp.flags & gpu::RAIO_FLAG_HAS_NORMALS) != 0u;
+  alignas(64) std::int32_t lane_ids[W];
+  for (int l = 0; l < W; ++l) lane_ids[l] = l;
+  const I lane = P::iload(lane_ids);
+  const I ray_idx = P::imul(lane, kRayWords), hit_idx = P::imul(lane, kHitWords);
+  std::size_t next = 0;
+  for (std::size_t i0 = 0; i0 < n; i0 += W) {
+    const int cnt = int(std::min<std::size_t>(W, n - i0));
+    const M valid = P::mask_of(cnt == W ? (1u << W) - 1u : (1u << cnt) - 1u);
+    const gpu::RayItem* rg = rays + i0;
+    const gpu::HitItem* hg = hits + i0;
+    const I prim = P::igather(valid, reinterpret_cast<const float*>(hg) + 3, hit_idx);
+    const M hit = P::mandn(valid, P::icmpeq(prim, P::iset1(-1)));
+    const unsigned hit_bits = P::bits(hit);
+    for (unsigned m = P::bits(valid) & ~hit_bits; m; m &= m - 1) {
+      const int l = __builtin_ctz(m);
+      miss(fp, rg[l], i0 + l, t);
+    }
+    if (!hit_bits) continue;
+    const F u = gather_f<P>(hit, hg, hit_idx, 1), v = gather_f<P>(hit, hg, hit_idx, 2);
+    const V3 dir = gather_3<P>(hit, rg, ray_idx, 4), thr = gather_3<P>(hit, rg, ray_idx, 8);
+    const I tri_idx = P::imul(prim, kTriWords);
+    const V3 v0 = gather_3<P>(hit, scene.triangles, tri_idx, 0), v1 = gather_3<P>(hit, scene.triangles, tri_idx, 4),
+             v2 = gather_3<P>(hit, scene.triangles, tri_idx, 8);
+    const I id = P::igather(hit, reinterpret_cast<const float*>(scene.triangles) + 3, tri_idx);
+    const I mat = P::igather(hit, reinterpret_cast<const float*>(scene.triangles) + 7, tri_idx);
+    V3 ng;
+    const V3 p = gpu::lanes::hit_geometry(v0, v1, v2, u, v, dir, ng);
+    V3 ns = ng;
+    if (normals) {
+      const I nidx = P::imul(id, kNormWords);
+      ns = gpu::lanes::shading_normal(gather_3<P>(hit, scene.normals, nidx, 0), gather_3<P>(hit, scene.normals, nidx, 3),
+                                      gather_3<P>(hit, scene.normals, nidx, 6), u, v, ng);
+    }
+    // One material for the whole group is the common case: broadcast it instead of gathering.
+    alignas(64) std::uint32_t mats[W];
+    P::istore(mats, mat);
+    const std::uint32_t m0 = mats[__builtin_ctz(hit_bits)];
+    V3 kd, ks, amb;
+    F shin;
+    if ((P::bits(P::icmpeq(mat, P::iset1(int(m0)))) & hit_bits) == hit_bits) {
+      const gpu::Material& m = scene.materials[m0];
+      kd = V3(m.diffuse);
+      ks = V3(m.specular);
+      amb = V3(m.ambient);
+      shin = F(m.shininess);
+    } else {
+      const I midx = P::imul(mat, kMatWords);
+      kd = gather_3<P>(hit, scene.materials, midx, 0);
+      ks = gather_3<P>(hit, scene.materials, midx, 4);
+      amb = gather_3<P>(hit, scene.materials, midx, 8);
+      shin = gather_f<P>(hit, scene.materials, midx, 3);
+    }
+    // shade_ambient: throughput * material ambient * the frame's ambient light.
+    const Lanes3<P> ambient(thr * amb * V3(fp.ambient));
+    for (unsigned m = hit_bits; m; m &= m - 1) {
+      const int l = __builtin_ctz(m);
+      t.film[rg[l].pixel - fp.tile_offset] += glm::vec4(ambient[l], 0.0f);
+    }
+    for (std::uint32_t li = 0; li < lights; ++li) {
+      V3 so, sd, rad;
+      F tmax;
+      gpu::lanes::shadow_ray(scene.lights[li], p, ng, ns, dir, thr, kd, ks, shin, so, sd, tmax, rad);
+      const Lanes3<P> o3(so), d3(sd), r3(rad);
+      alignas(64) float tm[W];
+      P::store(tm, tmax.v);
+      for (unsigned m = hit_bits; m; m &= m - 1) {
+        const int l = __builtin_ctz(m);
+        gpu::ShadowItem& sh = t.shadows[(i0 + l) * lights + li];
+        sh.origin = o3[l];
+        sh.tmax = tm[l];
+        sh.dir = d3[l];
+        sh.pixel = rg[l].pixel;
+        sh.radiance = r3[l];
+        sh.pad = 0u;
+      }
+    }
+    if (t.aov || t.next) {
+      const Lanes3<P> p3(p), ng3(ng), ns3(ns);
+      alignas(64) std::uint32_t ids[W];
+      P::istore(ids, id);
+      for (unsigned m = hit_bits; m; m &= m - 1) {
+        const int l = __builtin_ctz(m);
+        const gpu::SurfacePoint s{p3[l], ng3[l], ns3[l], mats[l], ids[l]};
+        if (t.aov && rg[l].depth == 0) t.aov[rg[l].pixel - fp.tile_offset] = gpu::aov_item(scene, hg[l], s);
+        if (t.next) {
+          gpu::RayItem r2;
+          if (gpu::reflection_item(scene, fp, rg[l], s, r2)) t.next[next++] = r2;
+        }
+      }
+    }
+  }
+  return next;
+}
+
+}  // namespace
+}  // namespace raio::cpu
+
