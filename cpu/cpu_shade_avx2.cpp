@@ -17,15 +17,12 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
-// GCC checks the ABI of the lane types' friend functions as if the target pragma were off (their
-// bodies are compiled for it): the warning is about passing vectors by value between
-// translation units, which these internal, inlined functions never do.
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace raio::cpu {
 namespace {
 
 #include "cpu_simd_avx2.h"
+using P = Avx2P;
 #include "cpu_lanes.h"
 
 }  // namespace
@@ -35,10 +32,10 @@ namespace raio::gpu {
 namespace {
 namespace lanes {
 
-using lane_float = raio::cpu::LaneFloat<raio::cpu::Avx2P>;
-using lane_int = raio::cpu::LaneInt<raio::cpu::Avx2P>;
-using lane_bool = raio::cpu::LaneBool<raio::cpu::Avx2P>;
-using lane_vec3 = raio::cpu::LaneVec3<raio::cpu::Avx2P>;
+using lane_float = raio::cpu::LaneFloat;
+using lane_int = raio::cpu::LaneInt;
+using lane_bool = raio::cpu::LaneBool;
+using lane_vec3 = raio::cpu::LaneVec3;
 #define RAIO_SHADING_LANES
 #include "kernels/shared/shading.h"
 #undef RAIO_SHADING_LANES
@@ -53,10 +50,10 @@ namespace raio::cpu {
 
 std::size_t shade_batch_avx2(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                              const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
-  return shade_lanes<Avx2P>(scene, fp, rays, hits, n, t);
+  return shade_lanes(scene, fp, rays, hits, n, t);
 }
 
 }  // namespace raio::cpu
 
-// No pop of the target and diagnostic pragmas: the lane types' friend functions are
-// instantiated at the end of the file, and must be compiled (and warned about) as above.
+#pragma GCC diagnostic pop
+#pragma GCC pop_options

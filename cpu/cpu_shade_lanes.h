@@ -3,28 +3,24 @@
 // with light_incident and phong_brdf) run on the lane types of cpu_lanes.h: the very formulas
 // the one-item form and the GLSL shade kernel run. Misses, the AOV and mirror rays (rare or
 // per-pixel bookkeeping) take the one-item stage bodies lane by lane, fed the lanes' own surface
-// point. Included by cpu_shade_avx512.cpp and cpu_shade_avx2.cpp after their policies, lane types
-// and their second inclusion of shading.h in raio::gpu::(anonymous)::lanes.
+// point. Included by cpu_shade_avx512.cpp and cpu_shade_avx2.cpp after their policy alias P, lane
+// types and their second inclusion of shading.h in raio::gpu::(anonymous)::lanes, once each.
 #pragma once
 
 namespace raio::cpu {
 namespace {
 
-template <class P>
-LaneFloat<P> gather_f(typename P::M m, const void* base, typename P::I idx, int word) {
-  return LaneFloat<P>(P::fgather(m, static_cast<const float*>(base) + word, idx));
+inline LaneFloat gather_f(P::M m, const void* base, P::I idx, int word) {
+  return LaneFloat(P::fgather(m, static_cast<const float*>(base) + word, idx));
 }
-template <class P>
-LaneVec3<P> gather_3(typename P::M m, const void* base, typename P::I idx, int word) {
-  return LaneVec3<P>(gather_f<P>(m, base, idx, word), gather_f<P>(m, base, idx, word + 1),
-                     gather_f<P>(m, base, idx, word + 2));
+inline LaneVec3 gather_3(P::M m, const void* base, P::I idx, int word) {
+  return LaneVec3(gather_f(m, base, idx, word), gather_f(m, base, idx, word + 1), gather_f(m, base, idx, word + 2));
 }
 
-template <class P>
 struct Lanes3 {
   static constexpr int W = P::W;
   alignas(64) float c[3][W];
-  explicit Lanes3(const LaneVec3<P>& v) {
+  explicit Lanes3(const LaneVec3& v) {
     P::store(c[0], v.x.v);
     P::store(c[1], v.y.v);
     P::store(c[2], v.z.v);
@@ -44,13 +40,12 @@ void miss(const gpu::FrameParams& fp, const gpu::RayItem& ray, std::size_t i, co
 }
 
 // The shade stage over P::W items at a time (see cpu_shade.h).
-template <class P>
 std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
-  using F = LaneFloat<P>;
-  using V3 = LaneVec3<P>;
-  using M = typename P::M;
-  using I = typename P::I;
+  using F = LaneFloat;
+  using V3 = LaneVec3;
+  using M = P::M;
+  using I = P::I;
   constexpr int W = P::W;
   constexpr int kRayWords = sizeof(gpu::RayItem) / 4, kHitWords = sizeof(gpu::HitItem) / 4;
   constexpr int kTriWords = sizeof(gpu::Triangle) / 4, kNormWords = sizeof(gpu::TriangleNormals) / 4;
@@ -80,11 +75,11 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       miss(fp, rg[l], i0 + l, t);
     }
     if (!hit_bits) continue;
-    const F u = gather_f<P>(hit, hg, hit_idx, 1), v = gather_f<P>(hit, hg, hit_idx, 2);
-    const V3 dir = gather_3<P>(hit, rg, ray_idx, 4), thr = gather_3<P>(hit, rg, ray_idx, 8);
+    const F u = gather_f(hit, hg, hit_idx, 1), v = gather_f(hit, hg, hit_idx, 2);
+    const V3 dir = gather_3(hit, rg, ray_idx, 4), thr = gather_3(hit, rg, ray_idx, 8);
     const I tri_idx = P::imul(prim, kTriWords);
-    const V3 v0 = gather_3<P>(hit, scene.triangles, tri_idx, 0), v1 = gather_3<P>(hit, scene.triangles, tri_idx, 4),
-             v2 = gather_3<P>(hit, scene.triangles, tri_idx, 8);
+    const V3 v0 = gather_3(hit, scene.triangles, tri_idx, 0), v1 = gather_3(hit, scene.triangles, tri_idx, 4),
+             v2 = gather_3(hit, scene.triangles, tri_idx, 8);
     const I id = P::igather(hit, reinterpret_cast<const float*>(scene.triangles) + 3, tri_idx);
     const I mat = P::igather(hit, reinterpret_cast<const float*>(scene.triangles) + 7, tri_idx);
     V3 ng;
@@ -92,8 +87,8 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
     V3 ns = ng;
     if (normals) {
       const I nidx = P::imul(id, kNormWords);
-      ns = gpu::lanes::shading_normal(gather_3<P>(hit, scene.normals, nidx, 0), gather_3<P>(hit, scene.normals, nidx, 3),
-                                      gather_3<P>(hit, scene.normals, nidx, 6), u, v, ng);
+      ns = gpu::lanes::shading_normal(gather_3(hit, scene.normals, nidx, 0), gather_3(hit, scene.normals, nidx, 3),
+                                      gather_3(hit, scene.normals, nidx, 6), u, v, ng);
     }
     // One material for the whole group is the common case: broadcast it instead of gathering.
     alignas(64) std::uint32_t mats[W];
@@ -109,13 +104,13 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       shin = F(m.shininess);
     } else {
       const I midx = P::imul(mat, kMatWords);
-      kd = gather_3<P>(hit, scene.materials, midx, 0);
-      ks = gather_3<P>(hit, scene.materials, midx, 4);
-      amb = gather_3<P>(hit, scene.materials, midx, 8);
-      shin = gather_f<P>(hit, scene.materials, midx, 3);
+      kd = gather_3(hit, scene.materials, midx, 0);
+      ks = gather_3(hit, scene.materials, midx, 4);
+      amb = gather_3(hit, scene.materials, midx, 8);
+      shin = gather_f(hit, scene.materials, midx, 3);
     }
     // shade_ambient: throughput * material ambient * the frame's ambient light.
-    const Lanes3<P> ambient(thr * amb * V3(fp.ambient));
+    const Lanes3 ambient(thr * amb * V3(fp.ambient));
     for (unsigned m = hit_bits; m; m &= m - 1) {
       const int l = __builtin_ctz(m);
       t.film[rg[l].pixel - fp.tile_offset] += glm::vec4(ambient[l], 0.0f);
@@ -124,7 +119,7 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       V3 so, sd, rad;
       F tmax;
       gpu::lanes::shadow_ray(scene.lights[li], p, ng, ns, dir, thr, kd, ks, shin, so, sd, tmax, rad);
-      const Lanes3<P> o3(so), d3(sd), r3(rad);
+      const Lanes3 o3(so), d3(sd), r3(rad);
       alignas(64) float tm[W];
       P::store(tm, tmax.v);
       for (unsigned m = hit_bits; m; m &= m - 1) {
@@ -139,7 +134,7 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       }
     }
     if (t.aov || t.next) {
-      const Lanes3<P> p3(p), ng3(ng), ns3(ns);
+      const Lanes3 p3(p), ng3(ng), ns3(ns);
       alignas(64) std::uint32_t ids[W];
       P::istore(ids, id);
       for (unsigned m = hit_bits; m; m &= m - 1) {
