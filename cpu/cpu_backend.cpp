@@ -136,7 +136,7 @@ class CpuBackend final : public Backend {
       }
       case Kernel::raygen: {
         const int q = queue_of(rg, p.writes[0]);
-        for (std::size_t i = 0; i < count; ++i) buf.rays[q][i] = gpu::raygen_item(fp, cam, std::uint32_t(first + i));
+        raygen_batch(fp, cam, std::uint32_t(first), count, buf.rays[q].data());
         buf.count[q] = count;
         return count;
       }

@@ -1,5 +1,5 @@
-// The one-item form of the shade stage (the shared stage bodies, exactly what the GLSL shade
-// kernel runs) and the choice of form.
+// The one-item forms of the raygen and shade stages (the shared stage bodies, exactly what the
+// GLSL kernels run) and the choice of form.
 #include "cpu_shade.h"
 
 #include <string>
@@ -44,11 +44,26 @@ std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp,
 
 }  // namespace
 
-std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
-                        const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes) {
+namespace {
+int pick_lanes(int lanes) {
   if (lanes == 0) lanes = cpu_has_avx512() ? 16 : cpu_has_avx2() ? 8 : 1;
   if ((lanes == 16 && !cpu_has_avx512()) || (lanes == 8 && !cpu_has_avx2()) || (lanes != 1 && lanes != 8 && lanes != 16))
     throw Error("cpu shade", std::to_string(lanes) + " lanes are not available on this CPU");
+  return lanes;
+}
+}  // namespace
+
+void raygen_batch(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
+                  gpu::RayItem* out, int lanes) {
+  lanes = pick_lanes(lanes);
+  if (lanes == 16) return raygen_batch_avx512(fp, cam, first, n, out);
+  if (lanes == 8) return raygen_batch_avx2(fp, cam, first, n, out);
+  for (std::size_t i = 0; i < n; ++i) out[i] = gpu::raygen_item(fp, cam, first + std::uint32_t(i));
+}
+
+std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+                        const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes) {
+  lanes = pick_lanes(lanes);
   if (lanes == 16) return shade_batch_avx512(scene, fp, rays, hits, n, t);
   if (lanes == 8) return shade_batch_avx2(scene, fp, rays, hits, n, t);
   return shade_items(scene, fp, rays, hits, n, t);

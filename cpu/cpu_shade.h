@@ -1,4 +1,4 @@
-// The CPU shade stage over a batch of rays and their hits: the ambient term into the film, one
+// The CPU raygen and shade stages over a batch. Shade, over rays and their hits: the ambient term into the film, one
 // shadow slot per light (slot = ray * light_count + light), the AOV of camera rays, the mirror
 // rays of the next bounce. The SIMD forms (cpu_shade_lanes.h: 16 items at once with AVX-512, 8
 // with AVX2) shade over SoA lanes with the formulas of kernels/shared/shading.h; every form
@@ -26,9 +26,18 @@ struct ShadeTargets {
 std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes = 0);
 
+// The raygen stage: out[i] = raygen_item(fp, cam, first + i) for i < n, P::W pixels at a time
+// in the SIMD forms (camera_ray_at on lanes); lanes as for shade_batch.
+void raygen_batch(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
+                  gpu::RayItem* out, int lanes = 0);
+
 std::size_t shade_batch_avx512(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                                const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t);
 std::size_t shade_batch_avx2(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                              const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t);
+void raygen_batch_avx512(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
+                         gpu::RayItem* out);
+void raygen_batch_avx2(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
+                       gpu::RayItem* out);
 
 }  // namespace raio::cpu

@@ -54,6 +54,11 @@ std::size_t shade_batch_avx512(const gpu::SceneView& scene, const gpu::FramePara
   return shade_lanes(scene, fp, rays, hits, n, t);
 }
 
+void raygen_batch_avx512(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
+                       gpu::RayItem* out) {
+  raygen_lanes(fp, cam, first, n, out);
+}
+
 }  // namespace raio::cpu
 
 #pragma GCC diagnostic pop

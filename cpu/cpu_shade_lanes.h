@@ -151,6 +151,45 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
   return next;
 }
 
+// raygen_item over P::W pixels at a time: the pixels' rows and columns and (above 1 spp) their
+// jitter come from the one-item code's integer and rng functions lane by lane; the camera ray,
+// the stage's float work, from camera_ray_at on lanes.
+void raygen_lanes(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
+                  gpu::RayItem* out) {
+  constexpr int W = P::W;
+  alignas(64) float x[W], y[W];
+  for (std::size_t i0 = 0; i0 < n; i0 += W) {
+    const int cnt = int(std::min<std::size_t>(W, n - i0));
+    std::uint32_t pixel0 = fp.tile_offset + first + std::uint32_t(i0);
+    glm::uvec2 rc = gpu::exact_divmod(pixel0, fp.width);
+    for (int l = 0; l < W; ++l) {
+      glm::vec2 off(0.5f, 0.5f);
+      if (fp.spp > 1u && l < cnt) {
+        std::uint32_t state = gpu::rng_seed(pixel0 + std::uint32_t(l), fp.sample_index, fp.seed);
+        off = gpu::sample_offset(fp.sample_index, fp.spp, state);
+      }
+      x[l] = float(rc.y) + off.x;
+      y[l] = float(rc.x) + off.y;
+      if (++rc.y == fp.width) {  // the next pixel starts a row
+        rc.y = 0;
+        ++rc.x;
+      }
+    }
+    LaneVec3 o, d;
+    gpu::lanes::camera_ray_at(cam, LaneFloat(P::load(x)), LaneFloat(P::load(y)), o, d);
+    const Lanes3 o3(o), d3(d);
+    for (int l = 0; l < cnt; ++l) {
+      gpu::RayItem& r = out[i0 + std::size_t(l)];
+      r.origin = o3[l];
+      r.tmax = gpu::RAIO_FAR;
+      r.dir = d3[l];
+      r.pixel = pixel0 + std::uint32_t(l);
+      r.throughput = glm::vec3(1.0f);
+      r.depth = 0u;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace raio::cpu
 

@@ -163,5 +163,47 @@ TEST(CpuShade, NormalsSpotRangeDirectional) {
   compare(f, "normals, spot, range, directional");
 }
 
+// raygen on lanes against raygen_item: pinhole and orthographic cameras, 1 and 4 spp (jitter),
+// image widths below and not a multiple of the lane count (rows wrap inside a lane group), tile
+// offsets and batch starts anywhere.
+TEST(CpuShade, RaygenLanes) {
+  std::vector<int> forms;
+  if (cpu::cpu_has_avx2()) forms.push_back(8);
+  if (cpu::cpu_has_avx512()) forms.push_back(16);
+  if (forms.empty()) GTEST_SKIP() << "no AVX2: only the one-item form runs here";
+  for (bool ortho : {false, true})
+    for (std::uint32_t w : {5u, 37u, 64u}) {
+      CameraDesc desc = auto_frame(Bounds{glm::vec3(-1), glm::vec3(1)});
+      if (ortho) {
+        desc.projection = CameraDesc::Projection::orthographic;
+        desc.ymag = 1.5f;
+      }
+      gpu::Camera cam = make_camera(desc, w, 23);
+      for (std::uint32_t spp : {1u, 4u})
+        for (std::uint32_t sample = 0; sample < spp; ++sample) {
+          gpu::FrameParams fp{};
+          fp.width = w;
+          fp.height = 23;
+          fp.spp = spp;
+          fp.sample_index = sample;
+          fp.seed = 7;
+          fp.tile_offset = 3 * w + 2;
+          const std::size_t n = std::size_t(w) * 23 - fp.tile_offset;
+          std::vector<gpu::RayItem> ref(n), got(n);
+          cpu::raygen_batch(fp, cam, 0, n, ref.data(), 1);
+          for (int lanes : forms)
+            for (std::uint32_t first : {0u, 1u, 17u}) {
+              std::fill(got.begin(), got.end(), gpu::RayItem{});
+              cpu::raygen_batch(fp, cam, first, n - first, got.data() + first, lanes);
+              std::size_t differ = 0;
+              for (std::size_t i = first; i < n; ++i)
+                differ += std::memcmp(&got[i], &ref[i], sizeof(gpu::RayItem)) != 0;
+              EXPECT_EQ(differ, 0u) << "width " << w << (ortho ? " ortho" : "") << ", spp " << spp << ", sample "
+                                    << sample << ", lanes " << lanes << ", first " << first;
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace raio

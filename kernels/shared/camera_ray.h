@@ -2,19 +2,14 @@
 #ifndef RAIO_CAMERA_RAY_H
 #define RAIO_CAMERA_RAY_H
 #include "layout.h"
+#include "shading.h"
 
 RAIO_NAMESPACE_BEGIN
 
-// px is the film position in pixels, (0,0) the top-left corner of the image.
+// px is the film position in pixels, (0,0) the top-left corner of the image. The formula,
+// written over lane types, is shading.h's camera_ray_at.
 RAIO_FN void camera_ray(RAIO_IN(Camera) cam, vec2 px, RAIO_OUT(vec3) origin, RAIO_OUT(vec3) dir) {
-  vec3 on_plane = cam.p0 + cam.du * px.x + cam.dv * px.y;
-  if (cam.projection == RAIO_CAMERA_ORTHOGRAPHIC) {
-    origin = on_plane;
-    dir = cam.forward;
-  } else {
-    origin = cam.eye;
-    dir = normalize(on_plane - cam.eye);
-  }
+  camera_ray_at(cam, px.x, px.y, origin, dir);
 }
 
 RAIO_NAMESPACE_END

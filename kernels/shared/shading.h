@@ -16,6 +16,19 @@
 RAIO_NAMESPACE_BEGIN
 #endif
 
+// The camera ray through image-plane position (x, y), in pixels (camera_ray.h).
+RAIO_FN void camera_ray_at(RAIO_IN(Camera) cam, lane_float x, lane_float y, RAIO_OUT(lane_vec3) origin,
+                           RAIO_OUT(lane_vec3) dir) {
+  lane_vec3 on_plane = lane_vec3(cam.p0) + lane_vec3(cam.du) * x + lane_vec3(cam.dv) * y;
+  if (cam.projection == RAIO_CAMERA_ORTHOGRAPHIC) {
+    origin = on_plane;
+    dir = lane_vec3(cam.forward);
+  } else {
+    origin = lane_vec3(cam.eye);
+    dir = normalize(on_plane - lane_vec3(cam.eye));
+  }
+}
+
 // Wachter & Binder's offset of one coordinate (ray_offset.h).
 RAIO_FN lane_float offset_component(lane_float p, lane_float n) {
   lane_int of_i = lane_int(RAIO_OFFSET_INT_SCALE * n);
