@@ -41,7 +41,7 @@ namespace raio::cpu::packet {
 
 using kernels::Ray;
 inline int tune(const char* n, int d) { const char* v = std::getenv(n); return v ? std::atoi(v) : d; }
-inline int tLeaf = tune("RT_LEAF", 3), tSingle = tune("RT_SINGLE", 1), tFar = tune("RT_FAR", 1), tGroup = tune("RT_GROUP", 3), tLaneBox = tune("RT_LANEBOX", 1), tUni = tune("RT_UNI", 1);
+inline int tLeaf = tune("RT_LEAF", 3), tSingle = tune("RT_SINGLE", 1), tFar = tune("RT_FAR", 1), tGroup = tune("RT_GROUP", 3), tLaneBox = tune("RT_LANEBOX", 1), tUni = tune("RT_UNI", 1), tCull = tune("RT_CULL", 1);
 
 template <class P>
 inline typename P::R shear3(const typename P::R a[3], const typename P::R row[3]) {
@@ -217,6 +217,26 @@ struct GroupBoxes {
   }
 };
 
+// The triangles of a group whose own box the packet's frustum may reach by `bound`: a lane
+// accepts a triangle only if hit_in_box passes (its box at t * margin), and t stays below the
+// lane's bound, so with bound >= every lane's t * margin this culls no triangle any lane could
+// accept (the frustum argument above, with the triangle's box for the node's).
+template <class P, class N>
+inline unsigned frustum_boxes(const GroupBoxes<N>& gb, const Packet<P, N>& pk, float bound) {
+  using R = typename N::R;
+  R tn[3], tf[3];
+  for (int a = 0; a < 3; ++a) {
+    const bool pos = pk.near_off[a] < 3 * 8;  // near plane at lo: the inverse is positive
+    R dn = N::sub(N::load(pos ? gb.lo[a] : gb.hi[a]), N::set1(pk.o_near[a]));
+    tn[a] = N::min(N::mul(dn, N::set1(pk.inv_lo[a])), N::mul(dn, N::set1(pk.inv_hi[a])));
+    R df = N::sub(N::load(pos ? gb.hi[a] : gb.lo[a]), N::set1(pk.o_far[a]));
+    tf[a] = N::max(N::mul(df, N::set1(pk.inv_lo[a])), N::mul(df, N::set1(pk.inv_hi[a])));
+  }
+  R tnear = N::max(N::max(tn[0], tn[1]), N::max(tn[2], N::zero()));
+  R tfar = N::mul(N::min(N::min(tf[0], tf[1]), N::min(tf[2], N::set1(bound))), N::set1(gpu::RAIO_SLAB_PAD));
+  return unsigned(N::movemask(N::cmple(tnear, tfar)));
+}
+
 // hit_in_box of triangle k of a group for every lane at its own t.
 template <class P, class N>
 inline typename P::M lane_in_box(const GroupBoxes<N>& gb, int k, const Packet<P, N>& pk, typename P::R t) {
@@ -315,21 +335,18 @@ inline void leaf_closest_lanes(const gpu::SceneView& scene, const TriW<8>* g, st
   using M = typename P::M;
   R tm = P::load(pk.tm), ht = P::load(pk.t), hu = P::load(pk.u), hv = P::load(pk.v);
   const M act = P::mask_of(lanes);
+  const float bound = pk.tm_hi * gpu::RAIO_T_MARGIN;  // >= every lane's t * margin below
   bool changed = false;
   for (std::uint32_t j = 0; j < ng; ++j) {
     const TriW<8>& grp = g[j];
-    unsigned valid = ~unsigned(N::movemask(N::is_pad(grp.prim))) & 0xffu;
     GroupBoxes<N> gb;
-    bool gb_ready = false;
+    gb.fill(grp);
+    unsigned valid = ~unsigned(N::movemask(N::is_pad(grp.prim))) & (tCull ? frustum_boxes(gb, pk, bound) : 0xffu) & 0xffu;
     for (; valid; valid &= valid - 1) {
       int k = __builtin_ctz(valid);
       R t, ev, ew, inv;
       M hit = lane_triangle<P, N>(grp, k, pk, act, tm, t, ev, ew, inv);
       if (!P::bits(hit)) continue;
-      if (!gb_ready) {
-        gb.fill(grp);
-        gb_ready = true;
-      }
       hit = P::mand(hit, lane_in_box<P, N>(gb, k, pk, t));
       if (!P::bits(hit)) continue;
       M closer = P::mand(hit, P::cmplt(t, ht));
@@ -375,18 +392,15 @@ inline unsigned leaf_any_lanes(const TriW<8>* g, std::uint32_t ng, const Packet<
   unsigned blocked = 0;
   for (std::uint32_t j = 0; j < ng; ++j) {
     const TriW<8>& grp = g[j];
-    unsigned valid = ~unsigned(N::movemask(N::is_pad(grp.prim))) & 0xffu;
     GroupBoxes<N> gb;
-    bool gb_ready = false;
+    gb.fill(grp);
+    // tm = ttri * margin >= every lane's t * margin (t < ttri).
+    unsigned valid = ~unsigned(N::movemask(N::is_pad(grp.prim))) & (tCull ? frustum_boxes(gb, pk, pk.tm_hi) : 0xffu) & 0xffu;
     for (; valid; valid &= valid - 1) {
       int k = __builtin_ctz(valid);
       R t, ev, ew, inv;
       M hit = lane_triangle<P, N>(grp, k, pk, act, tt, t, ev, ew, inv);
       if (!P::bits(hit)) continue;
-      if (!gb_ready) {
-        gb.fill(grp);
-        gb_ready = true;
-      }
       unsigned hb = P::bits(P::mand(hit, lane_in_box<P, N>(gb, k, pk, t)));
       if (!hb) continue;
       blocked |= hb;
