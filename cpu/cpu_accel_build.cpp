@@ -1,7 +1,12 @@
 // Builds the CPU layout (cpu_accel_layout.h) from the binary BVH: W-wide nodes made by opening
 // the largest interior child until W children are reached (the biggest box is the one most
-// rays enter), and leaves copied into SoA triangle groups of W.
+// rays enter), and leaves copied into SoA triangle groups of W. A serial walk decides the shape
+// (which binary nodes become wide nodes and leaves, in depth-first order); the boxes and the
+// triangle copies, most of the work, are then filled in parallel.
 #include <algorithm>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "cpu_accel_layout.h"
 #include "engine/error.h"
@@ -22,6 +27,19 @@ struct Collapser {
   AccelW<W>& out;
   std::vector<std::uint32_t> first, count;  // per binary node: its subtree's triangle range
 
+  // The wide tree's shape, decided by a serial walk that touches binary nodes only: per wide
+  // node its binary children and their child words; per leaf its triangle range and groups.
+  struct Plan {
+    std::uint32_t kids[W];
+    std::uint32_t n;
+  };
+  struct LeafPlan {
+    std::uint32_t first, count, group;
+  };
+  std::vector<Plan> plans;
+  std::vector<LeafPlan> leaves;
+  std::uint32_t groups = 0;
+
   // Triangle ranges of every subtree (a subtree's leaves are contiguous: the builder
   // partitions in place). Returns false if that ever fails, and then nothing is merged.
   bool ranges(std::uint32_t b) {
@@ -41,56 +59,78 @@ struct Collapser {
   bool is_leaf(std::uint32_t b) const { return bin[b].count > 0 || count[b] <= merge_leaf; }
 
   std::uint32_t leaf_word(std::uint32_t b) {
-    std::uint32_t f = first[b], c = count[b];
-    std::uint32_t g0 = std::uint32_t(out.groups.size());
-    for (std::uint32_t i = 0; i < c; i += W) {
-      TriW<W>& g = out.groups.emplace_back();  // filled in place: no 320-byte copy
-      for (std::uint32_t k = 0; k < W; ++k) {
-        const gpu::Triangle& t = tris[f + std::min(i + k, c - 1)];
-        g.prim[k] = i + k < c ? f + i + k : kNoPrim;
-        for (int a = 0; a < 3; ++a) {
-          g.v[a][k] = t.v0[a];
-          g.v[3 + a][k] = t.v1[a];
-          g.v[6 + a][k] = t.v2[a];
-        }
-      }
-    }
-    std::uint32_t ng = std::uint32_t(out.groups.size()) - g0;
+    std::uint32_t g0 = groups, ng = (count[b] + W - 1) / W;
     if (g0 > kFirstMask || ng >= (1u << (31 - kGroupShift)))
       throw Error("cpu accel", "scene too large for the leaf encoding");
+    leaves.push_back(LeafPlan{first[b], count[b], g0});
+    groups += ng;
     return kLeafBit | (ng << kGroupShift) | g0;
   }
 
+  // Wide node of binary node b, its index in depth-first preorder; child words in `out`.
   std::uint32_t node(std::uint32_t b) {
-    std::uint32_t kids[W] = {bin[b].child_or_first, bin[b].child_or_first + 1};
+    Plan pl;
+    pl.kids[0] = bin[b].child_or_first;
+    pl.kids[1] = bin[b].child_or_first + 1;
     std::uint32_t n = 2;
     while (n < W) {
       int best = -1;
       float best_area = -1.0f;
       for (std::uint32_t k = 0; k < n; ++k)
-        if (!is_leaf(kids[k]) && area(bin[kids[k]]) > best_area) {
+        if (!is_leaf(pl.kids[k]) && area(bin[pl.kids[k]]) > best_area) {
           best = int(k);
-          best_area = area(bin[kids[k]]);
+          best_area = area(bin[pl.kids[k]]);
         }
       if (best < 0) break;
-      std::uint32_t c = bin[kids[best]].child_or_first;
-      kids[best] = c;
-      kids[n++] = c + 1;
+      std::uint32_t c = bin[pl.kids[best]].child_or_first;
+      pl.kids[best] = c;
+      pl.kids[n++] = c + 1;
     }
-    std::uint32_t me = std::uint32_t(out.nodes.size());
+    pl.n = n;
+    std::uint32_t me = std::uint32_t(plans.size());
+    plans.push_back(pl);
     out.nodes.emplace_back();
-    NodeW<W> nd{};
-    nd.n = n;
-    for (std::uint32_t k = 0; k < W; ++k) {
-      const gpu::BvhNode& c = bin[kids[std::min(k, n - 1)]];
-      for (int a = 0; a < 3; ++a) {
-        nd.lo[a][k] = c.bmin[a];
-        nd.hi[a][k] = c.bmax[a];
-      }
-    }
-    for (std::uint32_t k = 0; k < n; ++k) nd.child[k] = is_leaf(kids[k]) ? leaf_word(kids[k]) : node(kids[k]);
-    out.nodes[me] = nd;
+    for (std::uint32_t k = 0; k < n; ++k)
+      out.nodes[me].child[k] = is_leaf(pl.kids[k]) ? leaf_word(pl.kids[k]) : node(pl.kids[k]);
     return me;
+  }
+
+  // Fills the nodes' boxes and the leaves' triangle groups, in parallel: every slot's place was
+  // fixed by the walk, so the layout is the serial one for any thread count.
+  void fill() {
+    out.groups.resize(groups);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, plans.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const Plan& pl = plans[i];
+        NodeW<W>& nd = out.nodes[i];
+        nd.n = pl.n;
+        for (std::uint32_t k = 0; k < W; ++k) {
+          const gpu::BvhNode& c = bin[pl.kids[std::min(k, pl.n - 1)]];
+          for (int a = 0; a < 3; ++a) {
+            nd.lo[a][k] = c.bmin[a];
+            nd.hi[a][k] = c.bmax[a];
+          }
+        }
+        for (std::uint32_t k = pl.n; k < W; ++k) nd.child[k] = 0;
+      }
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size(), 512), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const LeafPlan& lp = leaves[i];
+        for (std::uint32_t j = 0; j < lp.count; j += W) {
+          TriW<W>& g = out.groups[lp.group + j / W];
+          for (std::uint32_t k = 0; k < W; ++k) {
+            const gpu::Triangle& t = tris[lp.first + std::min(j + k, lp.count - 1)];
+            g.prim[k] = j + k < lp.count ? lp.first + j + k : kNoPrim;
+            for (int a = 0; a < 3; ++a) {
+              g.v[a][k] = t.v0[a];
+              g.v[3 + a][k] = t.v1[a];
+              g.v[6 + a][k] = t.v2[a];
+            }
+          }
+        }
+      }
+    });
   }
 };
 
@@ -98,11 +138,13 @@ template <int W>
 void collapse(const PreparedScene& scene, std::uint32_t merge_leaf, AccelW<W>& out) {
   std::size_t nb = scene.nodes.size();
   Collapser<W> c{scene.nodes, scene.triangles, merge_leaf, out, std::vector<std::uint32_t>(nb),
-                 std::vector<std::uint32_t>(nb)};
+                 std::vector<std::uint32_t>(nb), {}, {}, 0};
   if (!c.ranges(0)) c.merge_leaf = 0;
   out.nodes.reserve(nb / W + 1);
-  out.groups.reserve(scene.triangles.size() / 2 + 1);
+  c.plans.reserve(nb / W + 1);
+  c.leaves.reserve(nb / 2 + 1);
   c.node(0);
+  c.fill();
 }
 
 }  // namespace

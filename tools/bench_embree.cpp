@@ -502,9 +502,9 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
       if (e4) fb.push_back(e4->build(w.prep));
     }
     double raio_ms = median(rb) + median(rl);
-    std::printf("build warm (median of %d, default threads): raio %.1f ms (BVH %.1f + cpu layout %.1f), embree %.1f ms",
+    std::printf("build warm (median of %d, default threads): raio %.2f ms (BVH %.2f + cpu layout %.2f), embree %.2f ms",
                 g_build_reps, raio_ms, median(rb), median(rl), median(eb));
-    if (e4) std::printf(", embree4 %.1f ms", median(fb));
+    if (e4) std::printf(", embree4 %.2f ms", median(fb));
     std::printf("; raio/embree %.2f", raio_ms / median(eb));
     if (e4) std::printf(", raio/embree4 %.2f", raio_ms / median(fb));
     std::printf("\n");
