@@ -613,6 +613,14 @@ inline void closest_packets(const AccelW<8>& d, const gpu::SceneView& scene, con
   const R no_hit = P::set1(std::bit_cast<float>(gpu::RAIO_NO_HIT));
   for (std::size_t i = 0; i < n; i += W) {
     const int cnt = int(std::min<std::size_t>(W, n - i));
+    // The rays two packets ahead and the hits of the next: a packet reads its rays by gathers,
+    // which the hardware prefetcher does not follow as it does a loop of loads.
+    if (i + 3 * W <= n) {
+      const char* ahead = reinterpret_cast<const char*>(rays + i + 2 * W);
+      for (std::size_t b = 0; b < W * sizeof(gpu::RayItem); b += 64) __builtin_prefetch(ahead + b, 0, 3);
+      const char* out = reinterpret_cast<const char*>(hits + i + W);
+      for (std::size_t b = 0; b < W * sizeof(gpu::HitItem); b += 64) __builtin_prefetch(out + b, 1, 3);
+    }
     for (int l = 0; l < W; ++l) idx[l] = std::min(l, cnt - 1) * kItem;  // padding repeats the last
     const unsigned valid = cnt == 32 ? ~0u : (1u << cnt) - 1u;
     R tmax;
@@ -654,6 +662,11 @@ inline void any_packets(const AccelW<8>& d, const gpu::SceneView& scene, const g
       int cnt = 0;
       for (; next < n && cnt < W; next += stride)
         if (shadows[next].tmax > 0.0f) slot[cnt++] = next;
+      // The slots of the next packet (the loop above only read their tmax word).
+      if (next + 2 * W * stride <= n) {
+        const char* ahead = reinterpret_cast<const char*>(shadows + next + W * stride);
+        for (std::size_t b = 0; b < W * stride * sizeof(gpu::ShadowItem); b += 64) __builtin_prefetch(ahead + b, 0, 3);
+      }
       if (cnt == 0) break;
       // Offsets from the first slot, so they fit the gather's 32-bit indices.
       const float* b0 = base + slot[0] * kItem;
