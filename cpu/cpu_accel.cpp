@@ -45,10 +45,18 @@ struct SseV {
 #include "cpu_accel_kernels.h"
 
 namespace raio::cpu {
+namespace {
+// The wide kernels know neither the paper's MT-epsilon test nor hit filters (alpha cut-outs,
+// back-face culling): such frames take the shared traversal, exactly what the GLSL kernels run.
+bool shared_only(const CpuAccel& accel, const gpu::FrameParams& fp) {
+  return !accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u ||
+         (fp.flags & (gpu::RAIO_FLAG_MT_EPSILON | gpu::RAIO_FLAG_HIT_FILTER)) != 0u;
+}
+}  // namespace
 
 void intersect_batch(const CpuAccel& accel, const gpu::SceneView& scene, const gpu::FrameParams& fp,
                      const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n) {
-  if (!accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u || (fp.flags & gpu::RAIO_FLAG_MT_EPSILON) != 0u)
+  if (shared_only(accel, fp))
     intersect_batch(scene, fp, rays, hits, n);
   else if (accel.data->width == 16)
     intersect_batch_avx512(accel.data->a8, scene, rays, hits, n);
@@ -60,7 +68,7 @@ void intersect_batch(const CpuAccel& accel, const gpu::SceneView& scene, const g
 
 std::size_t occluded_batch(const CpuAccel& accel, const gpu::SceneView& scene, const gpu::FrameParams& fp,
                            const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n) {
-  if (!accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u || (fp.flags & gpu::RAIO_FLAG_MT_EPSILON) != 0u)
+  if (shared_only(accel, fp))
     return occluded_batch(scene, fp, shadows, occluded, n);
   const std::size_t stride = fp.light_count;
   if (accel.data->width == 16)

@@ -13,8 +13,15 @@
 #include "cpu_accel_layout.h"
 #include "kernels/shared/traverse.h"
 
+// Clang ignores GCC's target pragma; its own form gives every function defined below the
+// target attribute, so nothing else in the build (and no inline function the linker could
+// pick) is compiled for this ISA.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 
 namespace raio::cpu {
 namespace {
@@ -48,4 +55,8 @@ void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const 
 
 }  // namespace raio::cpu
 
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif

@@ -15,12 +15,21 @@
 #include "cpu_accel_layout.h"
 #include "kernels/shared/traverse.h"
 
+// Clang ignores GCC's target pragma; its own form gives every function defined below the
+// target attribute, so nothing else in the build (and no inline function the linker could
+// pick) is compiled for this ISA.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512bw"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2,avx512f,avx512vl,avx512dq,avx512bw")
+#endif
 // GCC 12's avx512fintrin.h builds min/max/... from _mm512_undefined_ps(), which it then reports
 // as "(may be) used uninitialized" wherever they are inlined (GCC bug 105593): not our code.
 #pragma GCC diagnostic push
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC diagnostic ignored "-Wuninitialized"
 
 namespace raio::cpu {
@@ -50,4 +59,8 @@ void occluded_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, cons
 }  // namespace raio::cpu
 
 #pragma GCC diagnostic pop
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif

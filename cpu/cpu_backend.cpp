@@ -58,7 +58,17 @@ class CpuBackend final : public Backend {
     view_.normals = scene_.normals.empty() ? nullptr : scene_.normals.data();
     view_.materials = scene_.materials.data();
     view_.lights = scene_.lights.empty() ? nullptr : scene_.lights.data();
-    accel_ = build_cpu_accel(scene_);
+    auto or_null = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+    view_.texel_pool = or_null(scene_.textures.words);
+    view_.texture_refs = or_null(scene_.textures.refs);
+    view_.shading_materials = or_null(scene_.shading_materials);
+    view_.uvs = or_null(scene_.uvs);
+    view_.colors = or_null(scene_.colors);
+    view_.tangents = or_null(scene_.tangents);
+    view_.sky = scene_.sky;
+    // The wide SIMD traversal (cpu_accel) has no alpha test or back-face filter: scenes with
+    // either run the shared traversal, exactly what the Vulkan kernels run.
+    accel_ = scene_.hit_filter ? CpuAccel{} : build_cpu_accel(scene_);
   }
 
   void render_tile(const RenderGraph& rg, const gpu::FrameParams& fp, std::uint32_t samples,
@@ -153,7 +163,7 @@ class CpuBackend final : public Backend {
         intersect_batch(accel_, scene, fp, buf.rays[q].data(), buf.hits.data(), buf.count[q]);
         return buf.count[q];
       }
-      case Kernel::shade: return shade(rg, p, fp, target, buf);
+      case Kernel::shade: return shade(rg, p, fp, cam, target, buf);
       case Kernel::occlude: {
         const int q = queue_of(rg, p.items_from);
         const std::size_t slots = buf.count[q] * fp.light_count;
@@ -169,8 +179,8 @@ class CpuBackend final : public Backend {
     return 0;
   }
 
-  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, TileTarget target,
-                      BatchBuffers& buf) const {
+  std::uint64_t shade(const RenderGraph& rg, const PassDecl& p, const gpu::FrameParams& fp, const gpu::Camera& cam,
+                      TileTarget target, BatchBuffers& buf) const {
     const gpu::SceneView& scene = view_;
     const int q = queue_of(rg, p.items_from);
     int out = -1;
@@ -184,6 +194,7 @@ class CpuBackend final : public Backend {
     st.aov = aov ? target.aov : nullptr;
     st.shadows = buf.shadows.data();
     st.next = out >= 0 ? buf.rays[out].data() : nullptr;
+    st.camera = &cam;
     const std::size_t next = shade_batch(scene, fp, buf.rays[q].data(), buf.hits.data(), n, st);
     if (out >= 0) buf.count[out] = next;
     return n;

@@ -12,16 +12,19 @@ namespace raio::cpu {
 
 namespace {
 
+template <bool Inputs>
 std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
   const std::uint32_t lights = fp.light_count;
+  const gpu::Camera& cam = *t.camera;
   std::size_t next = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::RayItem& ray = rays[i];
     const gpu::HitItem& hit = hits[i];
     const std::size_t px = std::size_t(ray.pixel - fp.tile_offset);
     if (hit.prim == gpu::RAIO_NO_HIT) {
-      if (t.aov && ray.depth == 0) t.aov[px] = gpu::aov_miss();
+      if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_miss();
+      if (fp.flags & gpu::RAIO_FLAG_SKY) t.film[px] += glm::vec4(gpu::shade_miss(scene, cam, ray), 0.0f);
       for (std::uint32_t l = 0; l < lights; ++l) {
         gpu::ShadowItem& sh = t.shadows[i * lights + l];
         sh.tmax = 0.0f;
@@ -30,10 +33,11 @@ std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       }
       continue;
     }
-    const gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+    gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
+    if constexpr (Inputs) gpu::apply_shading_inputs(scene, fp.flags, cam, ray, hit, scene.triangles[hit.prim], s);
     t.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
     for (std::uint32_t l = 0; l < lights; ++l) t.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-    if (t.aov && ray.depth == 0) t.aov[px] = gpu::aov_item(scene, hit, s);
+    if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_item(scene, hit, s);
     if (t.next) {
       gpu::RayItem r2;
       if (gpu::reflection_item(scene, fp, ray, s, r2)) t.next[next++] = r2;
@@ -64,9 +68,11 @@ void raygen_batch(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint3
 std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t, int lanes) {
   lanes = pick_lanes(lanes);
+  // The per-hit material evaluation is decided once per pass, not per item.
+  if (fp.flags & gpu::RAIO_FLAG_SHADING_INPUTS) return shade_items<true>(scene, fp, rays, hits, n, t);
   if (lanes == 16) return shade_batch_avx512(scene, fp, rays, hits, n, t);
   if (lanes == 8) return shade_batch_avx2(scene, fp, rays, hits, n, t);
-  return shade_items(scene, fp, rays, hits, n, t);
+  return shade_items<false>(scene, fp, rays, hits, n, t);
 }
 
 }  // namespace raio::cpu

@@ -18,9 +18,12 @@ struct ShadeTargets {
   gpu::AovItem* aov = nullptr;         // null: this pass writes no AOV (else camera rays write it)
   gpu::ShadowItem* shadows = nullptr;  // n * fp.light_count slots
   gpu::RayItem* next = nullptr;        // null: no mirror rays are queued
+  const gpu::Camera* camera = nullptr;  // the frame's camera (sky and texture LOD); required
 };
 
-// Returns the number of mirror rays written to t.next. lanes: 0 picks the widest form the CPU
+// Returns the number of mirror rays written to t.next. Scenes whose materials vary per hit
+// (RAIO_FLAG_SHADING_INPUTS: textures, vertex colours, normal maps) are shaded one item at a
+// time whatever `lanes` says: the texture sampling code has no lane form. lanes: 0 picks the widest form the CPU
 // runs, 1 forces the one-item-at-a-time form, 8 the AVX2 one, 16 the AVX-512 one (tests compare
 // them; raio::Error where the CPU lacks the ISA).
 std::size_t shade_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,

@@ -10,12 +10,21 @@
 #include "cpu_shade.h"
 #include "kernels/shared/stages.h"
 
+// Clang ignores GCC's target pragma; its own form gives every function defined below the
+// target attribute, so nothing else in the build (and no inline function the linker could
+// pick) is compiled for this ISA.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512bw"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2,avx512f,avx512vl,avx512dq,avx512bw")
+#endif
 // GCC 12's intrinsic headers build some operations from _mm*_undefined_*(), which it then reports
 // as "(may be) used uninitialized" wherever they are inlined (GCC bug 105593): not our code.
 #pragma GCC diagnostic push
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC diagnostic ignored "-Wuninitialized"
 
 namespace raio::cpu {
@@ -62,4 +71,8 @@ void raygen_batch_avx512(const gpu::FrameParams& fp, const gpu::Camera& cam, std
 }  // namespace raio::cpu
 
 #pragma GCC diagnostic pop
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif

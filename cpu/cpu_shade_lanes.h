@@ -28,9 +28,12 @@ struct Lanes3 {
   glm::vec3 operator[](int l) const { return glm::vec3(c[0][l], c[1][l], c[2][l]); }
 };
 
-// The one-item form's miss: the AOV of a camera ray, empty shadow slots.
-void miss(const gpu::FrameParams& fp, const gpu::RayItem& ray, std::size_t i, const ShadeTargets& t) {
-  if (t.aov && ray.depth == 0) t.aov[ray.pixel - fp.tile_offset] = gpu::aov_miss();
+// The one-item form's miss: the AOV of a camera ray, the sky, empty shadow slots.
+void miss(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem& ray, std::size_t i,
+          const ShadeTargets& t) {
+  const std::size_t px = ray.pixel - fp.tile_offset;
+  if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_miss();
+  if (fp.flags & gpu::RAIO_FLAG_SKY) t.film[px] += glm::vec4(gpu::shade_miss(scene, *t.camera, ray), 0.0f);
   for (std::uint32_t l = 0; l < fp.light_count; ++l) {
     gpu::ShadowItem& sh = t.shadows[i * fp.light_count + l];
     sh.tmax = 0.0f;
@@ -54,7 +57,9 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
   static_assert(offsetof(gpu::HitItem, u) == 4 && offsetof(gpu::HitItem, prim) == 12);
   static_assert(offsetof(gpu::Triangle, id) == 12 && offsetof(gpu::Triangle, material) == 28);
   static_assert(offsetof(gpu::Material, shininess) == 12 && offsetof(gpu::Material, specular) == 16 &&
-                offsetof(gpu::Material, ambient) == 32);
+                offsetof(gpu::Material, ambient) == 32 &&
+                offsetof(gpu::Material, emissive_r) == 28 && offsetof(gpu::Material, emissive_g) == 44 &&
+                offsetof(gpu::Material, emissive_b) == 60);
   const std::uint32_t lights = fp.light_count;
   const bool normals = (fp.flags & gpu::RAIO_FLAG_HAS_NORMALS) != 0u;
   alignas(64) std::int32_t lane_ids[W];
@@ -72,7 +77,7 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
     const unsigned hit_bits = P::bits(hit);
     for (unsigned m = P::bits(valid) & ~hit_bits; m; m &= m - 1) {
       const int l = __builtin_ctz(m);
-      miss(fp, rg[l], i0 + l, t);
+      miss(scene, fp, rg[l], i0 + l, t);
     }
     if (!hit_bits) continue;
     const F u = gather_f(hit, hg, hit_idx, 1), v = gather_f(hit, hg, hit_idx, 2);
@@ -94,7 +99,8 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
     alignas(64) std::uint32_t mats[W];
     P::istore(mats, mat);
     const std::uint32_t m0 = mats[__builtin_ctz(hit_bits)];
-    V3 kd, ks, amb;
+    const bool emissive = (fp.flags & gpu::RAIO_FLAG_EMISSIVE) != 0u;
+    V3 kd, ks, amb, em;
     F shin;
     if ((P::bits(P::icmpeq(mat, P::iset1(int(m0)))) & hit_bits) == hit_bits) {
       const gpu::Material& m = scene.materials[m0];
@@ -102,15 +108,19 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       ks = V3(m.specular);
       amb = V3(m.ambient);
       shin = F(m.shininess);
+      em = V3(gpu::material_emissive(m));
     } else {
       const I midx = P::imul(mat, kMatWords);
       kd = gather_3(hit, scene.materials, midx, 0);
       ks = gather_3(hit, scene.materials, midx, 4);
       amb = gather_3(hit, scene.materials, midx, 8);
       shin = gather_f(hit, scene.materials, midx, 3);
+      if (emissive)
+        em = V3(gather_f(hit, scene.materials, midx, 7), gather_f(hit, scene.materials, midx, 11),
+                gather_f(hit, scene.materials, midx, 15));
     }
-    // shade_ambient: throughput * material ambient * the frame's ambient light.
-    const Lanes3 ambient(thr * amb * V3(fp.ambient));
+    // shade_ambient: throughput * (material ambient * the frame's ambient light + emission).
+    const Lanes3 ambient(emissive ? thr * (amb * V3(fp.ambient) + em) : thr * amb * V3(fp.ambient));
     for (unsigned m = hit_bits; m; m &= m - 1) {
       const int l = __builtin_ctz(m);
       t.film[rg[l].pixel - fp.tile_offset] += glm::vec4(ambient[l], 0.0f);
@@ -139,8 +149,8 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       P::istore(ids, id);
       for (unsigned m = hit_bits; m; m &= m - 1) {
         const int l = __builtin_ctz(m);
-        const gpu::SurfacePoint s{p3[l], ng3[l], ns3[l], mats[l], ids[l]};
-        if (t.aov && rg[l].depth == 0) t.aov[rg[l].pixel - fp.tile_offset] = gpu::aov_item(scene, hg[l], s);
+        const gpu::SurfacePoint s{p3[l], ng3[l], ns3[l], mats[l], ids[l], scene.materials[mats[l]], 0.0f};
+        if (t.aov && gpu::ray_bounce(rg[l]) == 0) t.aov[rg[l].pixel - fp.tile_offset] = gpu::aov_item(scene, hg[l], s);
         if (t.next) {
           gpu::RayItem r2;
           if (gpu::reflection_item(scene, fp, rg[l], s, r2)) t.next[next++] = r2;

@@ -4,6 +4,8 @@
 #include <functional>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "frame_plan.h"
 #include "prepared_scene.h"
 
@@ -21,13 +23,26 @@ struct RenderSettings {
   FrameKind kind = FrameKind::render;
   bool aov = false;
   glm::vec3 ambient{0.0f};        // the paper's ambient light; 0 by default
+  bool ambient_from_environment = false;  // --ambient env: the environment's mean radiance
+  glm::vec3 background{0.0f};     // what camera and mirror rays that miss see (no environment)
+  std::string environment;        // equirectangular image (EXR, HDR, ...); empty: none
+  float environment_rotation = 0.0f;  // degrees about +Y
+  float environment_scale = 1.0f;
   std::size_t max_tile_pixels = 0;  // 0: the backend's limit, capped at 1 Mi pixels
 };
 
 // Throws raio::Error naming the offending setting (where = "--width" etc).
 void validate(const RenderSettings& s);
 
+// CPU threads asked for on a command line (--threads); 0 means all hardware threads.
+// Throws raio::Error(flag, ...) outside 0..kMaxThreads (min_threads..kMaxThreads).
+void validate_threads(long threads, const char* flag = "--threads", long min_threads = 0);
+
 inline constexpr std::uint32_t kMaxImageSide = 32768;
+inline constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 28;
+// oneTBB (and the OS) fail in odd ways far above any machine's core count (70000 threads
+// rendered, then crashed at exit).
+inline constexpr long kMaxThreads = 4096;
 inline constexpr std::uint32_t kMaxSpp = 1u << 20;
 inline constexpr std::uint32_t kMaxDepth = 64;
 

@@ -6,6 +6,7 @@
 
 #include "camera_setup.h"
 #include "error.h"
+#include "sky_setup.h"
 
 namespace raio {
 
@@ -35,6 +36,12 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   job.camera = make_camera(desc, settings.width, settings.height);
   job.prepared = prepare_scene(scene, settings.accel);
   if (settings.accel == Accel::auto_select) job.notes.push_back("acceleration: " + job.prepared.accel_reason);
+  const glm::vec3 env_mean = setup_sky(job.prepared, settings);
+  if (settings.ambient_from_environment) {
+    job.settings.ambient = env_mean;
+    job.notes.push_back("ambient light from the environment's mean: " + std::to_string(env_mean.x) + ", " +
+                        std::to_string(env_mean.y) + ", " + std::to_string(env_mean.z));
+  }
   if (job.prepared.lights.empty() && settings.kind == FrameKind::render) {
     job.prepared.lights.push_back(default_light(scene.bounds, job.camera));
     job.notes.push_back("no lights in the scene: added a default point light");
@@ -61,6 +68,7 @@ gpu::FrameParams frame_params(const RenderJob& job) {
   if (!job.prepared.normals.empty()) fp.flags |= gpu::RAIO_FLAG_HAS_NORMALS;
   if (job.prepared.uses_bvh) fp.flags |= gpu::RAIO_FLAG_USE_BVH;
   if (s.aov) fp.flags |= gpu::RAIO_FLAG_WRITE_AOV;
+  fp.flags |= scene_feature_flags(job.prepared);
   fp.ambient = s.ambient;
   return fp;
 }
@@ -77,6 +85,12 @@ RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels) {
   o.triangles = job.prepared.triangles.size();
   o.nodes = job.prepared.nodes.size();
   o.materials = job.prepared.materials.size();
+  o.texel_words = job.prepared.textures.words.size();
+  o.texture_refs = job.prepared.textures.refs.size();
+  o.shading_materials = job.prepared.shading_materials.size();
+  o.colors = !job.prepared.colors.empty();
+  o.tangents = !job.prepared.tangents.empty();
+  o.hit_filter = job.prepared.hit_filter;
   return build_frame_graph(o);
 }
 
@@ -88,7 +102,8 @@ std::uint32_t bounce_of(const std::string& pass) {
 }
 }  // namespace
 
-RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress) {
+RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
+                          const TileSink& sink) {
   const RenderSettings& s = job.settings;
   const std::size_t pixels = std::size_t(s.width) * s.height;
   std::size_t tile = backend.max_tile_pixels(std::uint32_t(job.prepared.lights.size()));
@@ -100,8 +115,9 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   RenderResult out;
   out.width = s.width;
   out.height = s.height;
-  out.image.assign(pixels, glm::vec3(0.0f));
-  if (s.aov) out.aov.assign(pixels, {});
+  if (!sink) out.image.assign(pixels, glm::vec3(0.0f));
+  if (s.aov && !sink) out.aov.assign(pixels, {});
+  std::vector<glm::vec3> mean(sink ? tile : 0);
   std::vector<glm::vec4> film(tile);
   std::vector<gpu::AovItem> aov(s.aov ? tile : 0);
 
@@ -111,6 +127,7 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   std::map<std::string, PassTime> per_pass;
   std::vector<std::string> pass_order;
   const auto t0 = std::chrono::steady_clock::now();
+  double sink_ms = 0.0;
   std::size_t done = 0;
   const std::size_t total = tiles * s.spp;
   for (std::size_t t = 0; t < tiles; ++t) {
@@ -138,6 +155,14 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
       if (progress) progress(double(done) / double(total));
     }
     const float inv = 1.0f / float(s.spp);
+    if (sink) {
+      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(film[i]) * inv;
+      const auto w0 = std::chrono::steady_clock::now();
+      sink(offset, {mean.data(), count}, {aov.data(), s.aov ? count : 0});
+      // The frame time is the render's: what the sink spends (writing the image) is not in it.
+      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+      continue;
+    }
     for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(film[i]) * inv;
     if (s.aov) std::copy(aov.begin(), aov.begin() + std::ptrdiff_t(count), out.aov.begin() + std::ptrdiff_t(offset));
   }
@@ -146,7 +171,7 @@ RenderResult render_frame(const RenderJob& job, Backend& backend, const std::fun
   FrameStats& st = out.stats;
   st.backend = backend.name();
   st.device = backend.device();
-  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() - sink_ms;
   st.tiles = tiles;
   static const char* kStages[] = {"fill", "raygen", "intersect", "shade", "occlude"};
   for (const char* name : kStages) {

@@ -24,6 +24,7 @@ struct Frame {
   PreparedScene prep;
   gpu::SceneView view;
   gpu::FrameParams fp{};
+  gpu::Camera cam{};
   std::vector<gpu::RayItem> rays;
   std::vector<gpu::HitItem> hits;
 };
@@ -32,7 +33,8 @@ Frame make_frame(const Scene& scene, std::uint32_t side, glm::vec3 ambient) {
   Frame f;
   f.prep = prepare_scene(scene, Accel::bvh);
   CameraDesc desc = scene.cameras.empty() ? auto_frame(scene.bounds) : scene.cameras.front();
-  gpu::Camera cam = make_camera(desc, side, side);
+  f.cam = make_camera(desc, side, side);
+  const gpu::Camera& cam = f.cam;
   if (f.prep.lights.empty()) f.prep.lights.push_back(default_light(scene.bounds, cam));
   f.view = gpu::SceneView{f.prep.triangles.data(), f.prep.nodes.data(),
                           f.prep.normals.empty() ? nullptr : f.prep.normals.data(), f.prep.materials.data(),
@@ -78,7 +80,7 @@ Out shade(const Frame& f, int lanes, std::size_t batch) {
   for (std::size_t lo = 0; lo < f.rays.size(); lo += batch) {
     std::size_t n = std::min(batch, f.rays.size() - lo);
     cpu::ShadeTargets t{o.film.data(), o.aov.data(), o.shadows.data() + lo * f.fp.light_count,
-                        o.next.data() + o.next_count};
+                        o.next.data() + o.next_count, &f.cam};
     o.next_count += cpu::shade_batch(f.view, f.fp, f.rays.data() + lo, f.hits.data() + lo, n, t, lanes);
   }
   return o;
@@ -123,6 +125,50 @@ TEST(CpuShade, MirrorRoomBounces) {
   cpu::intersect_batch(g.view, g.fp, g.rays.data(), g.hits.data(), g.hits.size());
   compare(f, "mirror room camera rays");
   compare(g, "mirror room bounce 1");
+}
+
+// Emissive materials (RAIO_FLAG_EMISSIVE: emission added to the ambient term, gathered per lane
+// where a group mixes materials) and a sky colour for the misses (RAIO_FLAG_SKY).
+TEST(CpuShade, EmissionAndSky) {
+  Scene s = load_scene_spec("paper:f9");
+  for (std::size_t i = 0; i < s.materials.size(); ++i) {
+    s.materials[i].emissive_r = 0.1f * float(i % 3);
+    s.materials[i].emissive_g = 0.7f;
+    s.materials[i].emissive_b = i % 2 ? 2.5f : 0.0f;
+  }
+  Frame f = make_frame(s, 96, glm::vec3(0.2f));
+  f.fp.flags |= gpu::RAIO_FLAG_EMISSIVE | gpu::RAIO_FLAG_SKY;
+  f.view.sky.background = glm::vec3(0.25f, 0.5f, 1.0f);
+  f.view.sky.environment = gpu::RAIO_NO_TEXTURE;
+  // Misses must be in the frame for the sky to matter: aim a quarter of the rays away.
+  for (std::size_t i = 0; i < f.rays.size(); i += 4) f.rays[i].dir = -f.rays[i].dir;
+  cpu::intersect_batch(f.view, f.fp, f.rays.data(), f.hits.data(), f.hits.size());
+  std::size_t misses = 0;
+  for (const auto& h : f.hits) misses += h.prim == gpu::RAIO_NO_HIT;
+  ASSERT_GT(misses, f.hits.size() / 8);
+  ASSERT_LT(misses, f.hits.size() / 2);
+  // The one-item form against hand-computed values on one hit and one miss, then every form
+  // against the one-item form.
+  Out o = shade(f, 1, 2048);
+  std::mt19937 rng(3);  // shade()'s noise, again
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < f.rays.size(); ++i) {
+    const glm::vec4 noise = glm::vec4(u(rng), u(rng), u(rng), u(rng));  // the same expression as shade()'s
+    glm::vec3 add = f.view.sky.background;
+    if (f.hits[i].prim != gpu::RAIO_NO_HIT) {
+      const gpu::Material& m = f.prep.materials[f.prep.triangles[f.hits[i].prim].material];
+      add = m.ambient * glm::vec3(0.2f) + glm::vec3(m.emissive_r, m.emissive_g, m.emissive_b);
+    }
+    const bool bad = o.film[f.rays[i].pixel] != noise + glm::vec4(add, 0.0f);
+    if (bad && wrong < 3)
+      ADD_FAILURE() << "pixel " << i << (f.hits[i].prim == gpu::RAIO_NO_HIT ? " (miss)" : " (hit)") << ": "
+                    << o.film[i].x - noise.x << " " << o.film[i].y - noise.y << " " << o.film[i].z - noise.z
+                    << ", expected " << add.x << " " << add.y << " " << add.z;
+    wrong += bad;
+  }
+  EXPECT_EQ(wrong, 0u);
+  compare(f, "emission and sky");
 }
 
 TEST(CpuShade, TwoLightTerrain) {

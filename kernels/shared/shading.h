@@ -117,7 +117,10 @@ RAIO_FN void shadow_ray(RAIO_IN(Light) l, lane_vec3 p, lane_vec3 ng, lane_vec3 n
   // code has always kept it.
   lane_bool lit = !(cos_s <= 0.0f || dot(ng, wi) <= 0.0f);
   lane_vec3 rad = throughput * phong_brdf(kd, ks, shininess, ns, wi, -dir) * e * cos_s;
-  lit = lit && !(rad.x <= 0.0f && rad.y <= 0.0f && rad.z <= 0.0f);
+  // Below 1e-30 counts as nothing: a GPU flushes denormals to zero (lavapipe does), a CPU
+  // keeps them, and a tested-or-not shadow ray would then differ between backends (a metal's
+  // lobe pow(c, 1000) underflows there).
+  lit = lit && !(rad.x <= 1.0e-30f && rad.y <= 1.0e-30f && rad.z <= 1.0e-30f);
   origin = RAIO_SELECT(lit, offset_ray_origin(p, ng), p);
   sdir = RAIO_SELECT(lit, wi, lane_vec3(0.0f, 0.0f, 1.0f));
   // Stop short of a point light by a relative margin: nothing lies behind it that matters.
