@@ -1,4 +1,7 @@
-// The AVX2 instance of cpu_accel_kernels.h: 8-wide nodes and triangle groups. Only this code is
+// The AVX2 instance of the CPU traversal: 8-ray frustum packets (cpu_packet.h over Avx2P lanes)
+// over the 8-wide layout, and the 8-wide single-ray kernels of cpu_accel_kernels.h for the rays
+// no packet takes. They replaced the first 8-ray packets (no frustum test, leaves ray by ray),
+// which were 1.4-4.6x slower on this machine (docs/cpu.md). Only this code is
 // compiled for AVX2 (a target pragma, so the default build stays portable x86-64); everything it
 // includes before the pragma, the shared headers among them, is compiled for the baseline and
 // may be inlined into it. cpu_accel.cpp calls it only when the CPU reports AVX2. The policy type
@@ -32,25 +35,18 @@ namespace {
 }  // namespace raio::cpu
 
 #include "cpu_accel_kernels.h"
-#include "cpu_accel_packet.h"
 #include "cpu_packet.h"
 
 namespace raio::cpu {
 
 void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
                           gpu::HitItem* hits, std::size_t n) {
-  if (packet::tune("RT_AVX2NEW", 0))
-    packet::closest_packets<Avx2P, Avx2V>(a, scene, rays, hits, n);
-  else
-    kernels::closest_packets<Avx2V>(a, scene, rays, hits, n);
+  packet::closest_packets<Avx2P, Avx2V>(a, scene, rays, hits, n);
 }
 
 void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
                          std::uint8_t* occluded, std::size_t n, std::size_t stride) {
-  if (packet::tune("RT_AVX2NEW", 0))
-    packet::any_packets<Avx2P, Avx2V>(a, scene, shadows, occluded, n, stride);
-  else
-    kernels::any_packets<Avx2V>(a, scene, shadows, occluded, n);
+  packet::any_packets<Avx2P, Avx2V>(a, scene, shadows, occluded, n, stride);
 }
 
 }  // namespace raio::cpu
