@@ -40,8 +40,14 @@
 namespace raio::cpu::packet {
 
 using kernels::Ray;
-inline int tune(const char* n, int d) { const char* v = std::getenv(n); return v ? std::atoi(v) : d; }
-inline int tLeaf = tune("RT_LEAF", 3), tSingle = tune("RT_SINGLE", 1), tFar = tune("RT_FAR", 1), tGroup = tune("RT_GROUP", 3), tLaneBox = tune("RT_LANEBOX", 1), tUni = tune("RT_UNI", 1), tCull = tune("RT_CULL", 1);
+// Measured choices (environment knobs while they were tuned on this machine's kind):
+inline constexpr int tLeaf = 3;         // a leaf entered by >= this many lanes is tested lane-wise, else ray by ray
+inline constexpr int tSingle = 1;       // a subtree entered by <= this many lanes: single-ray traversal
+inline constexpr bool tFar = true;      // any-hit packets enter the far child first
+inline constexpr int tGroup = 3;        // an octant group of fewer lanes goes ray by ray
+inline constexpr bool tLaneBox = true;  // the exact per-lane box test for inner children too, not leaves only
+inline constexpr bool tUni = true;      // the short watertight form when the lanes share (kx, ky, kz)
+inline constexpr bool tCull = true;     // a leaf's triangles culled by their own boxes against the frustum
 
 template <class P>
 inline typename P::R shear3(const typename P::R a[3], const typename P::R row[3]) {

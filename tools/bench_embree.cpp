@@ -539,9 +539,12 @@ int bench_scene(const std::string& spec, std::uint32_t width, std::uint32_t heig
       if (raio && mirror) time([&] { raio_intersect(w, w.mirror, mhits); }, m_raio);
       if (emb && mirror) time([&] { embree_intersect1(e, w.mirror, me1); }, m_e1);
       if (emb4 && mirror) time([&] { embree4_intersect1(*e4, w.mirror, mf1); }, m_f1);
-      for (auto* v : {&t_raio, &t_e1, &t_e16, &s_raio, &s_e1, &s_e16, &t_f1, &t_f16, &s_f1, &s_f16, &m_raio, &m_e1, &m_f1})
-        if (v->empty()) v->push_back(1.0);
     }
+    // Methods --only left out get a placeholder time (their ratios are then meaningless). It is
+    // filled after the repetitions: filled inside them, the dropped first round gave every
+    // method a 1 ms entry, which became the median where a method ran faster than that.
+    for (auto* v : {&t_raio, &t_e1, &t_e16, &s_raio, &s_e1, &s_e16, &t_f1, &t_f16, &s_f1, &s_f16, &m_raio, &m_e1, &m_f1})
+      if (v->empty()) v->push_back(1.0);
     auto mrays = [](std::size_t n, double ms) { return double(n) / ms / 1000.0; };
     double pr = median(t_raio), p1 = median(t_e1), p16 = median(t_e16);
     double sr = median(s_raio), s1 = median(s_e1), s16 = median(s_e16);
