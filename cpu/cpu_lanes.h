@@ -4,7 +4,8 @@
 // kernels, through bindings.glsl) does on one lane: IEEE add/sub/mul/div/sqrt, glm::min(x, y) =
 // y < x ? y : x and glm::max(x, y) = x < y ? y : x (as min_ps(y, x), max_ps(y, x), so NaN and zero
 // signs agree), dot as (x + y) + z, GLM's cross, normalize as v * (1 / sqrt(dot(v, v))), reflect
-// as I - N * dot(N, I) * 2, truncating int conversion, pow through std::pow lane by lane.
+// as I - N * dot(N, I) * 2, truncating int conversion, pow through std::pow and exact_pow through
+// the one-item exact_pow lane by lane.
 //
 // The functions are ordinary (non-template) functions in the types' own namespace: shading.h
 // finds them by argument-dependent lookup, a float converts where a lane value is expected (a
@@ -59,6 +60,16 @@ inline LaneFloat pow(LaneFloat x, LaneFloat y) {
   for (int l = 0; l < P::W; ++l) a[l] = std::pow(a[l], b[l]);
   return LaneFloat(P::load(a));
 }
+// exact_pow.h's x^y lane by lane (the one-item code itself, so the bits are its bits), for the
+// lanes with x > 0 (exact_pow's domain; the others give 0 and are selected away by the caller).
+inline LaneFloat exact_pow(LaneFloat x, LaneFloat y) {
+  alignas(64) float a[P::W], b[P::W];
+  P::store(a, x.v);
+  P::store(b, y.v);
+  for (int l = 0; l < P::W; ++l) a[l] = a[l] > 0.0f ? gpu::exact_pow(a[l], b[l]) : 0.0f;
+  return LaneFloat(P::load(a));
+}
+inline LaneBool operator==(LaneFloat a, LaneFloat b) { return {P::cmpeq(a.v, b.v)}; }
 inline LaneFloat raio_select(LaneBool c, LaneFloat a, LaneFloat b) { return LaneFloat(P::blend(c.m, b.v, a.v)); }
 
 inline LaneInt operator-(LaneInt a) { return LaneInt(P::isub(P::iset1(0), a.v)); }

@@ -21,7 +21,7 @@ std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp,
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::RayItem& ray = rays[i];
     const gpu::HitItem& hit = hits[i];
-    const std::size_t px = std::size_t(ray.pixel - fp.tile_offset);
+    const std::size_t px = ray.pixel;
     if (hit.prim == gpu::RAIO_NO_HIT) {
       if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_miss();
       if (fp.flags & gpu::RAIO_FLAG_SKY) t.film[px] += glm::vec4(gpu::shade_miss(scene, cam, ray), 0.0f);

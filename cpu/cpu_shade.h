@@ -14,8 +14,8 @@
 namespace raio::cpu {
 
 struct ShadeTargets {
-  glm::vec4* film = nullptr;           // the tile's film, indexed by pixel - fp.tile_offset
-  gpu::AovItem* aov = nullptr;         // null: this pass writes no AOV (else camera rays write it)
+  glm::vec4* film = nullptr;           // the device's film, indexed by RayItem.pixel
+  gpu::AovItem* aov = nullptr;         // null: this pass writes no AOV (else camera rays write it), by pixel
   gpu::ShadowItem* shadows = nullptr;  // n * fp.light_count slots
   gpu::RayItem* next = nullptr;        // null: no mirror rays are queued
   const gpu::Camera* camera = nullptr;  // the frame's camera (sky and texture LOD); required

@@ -31,7 +31,7 @@ struct Lanes3 {
 // The one-item form's miss: the AOV of a camera ray, the sky, empty shadow slots.
 void miss(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem& ray, std::size_t i,
           const ShadeTargets& t) {
-  const std::size_t px = ray.pixel - fp.tile_offset;
+  const std::size_t px = ray.pixel;
   if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_miss();
   if (fp.flags & gpu::RAIO_FLAG_SKY) t.film[px] += glm::vec4(gpu::shade_miss(scene, *t.camera, ray), 0.0f);
   for (std::uint32_t l = 0; l < fp.light_count; ++l) {
@@ -123,7 +123,7 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
     const Lanes3 ambient(emissive ? thr * (amb * V3(fp.ambient) + em) : thr * amb * V3(fp.ambient));
     for (unsigned m = hit_bits; m; m &= m - 1) {
       const int l = __builtin_ctz(m);
-      t.film[rg[l].pixel - fp.tile_offset] += glm::vec4(ambient[l], 0.0f);
+      t.film[rg[l].pixel] += glm::vec4(ambient[l], 0.0f);
     }
     for (std::uint32_t li = 0; li < lights; ++li) {
       V3 so, sd, rad;
@@ -150,7 +150,7 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       for (unsigned m = hit_bits; m; m &= m - 1) {
         const int l = __builtin_ctz(m);
         const gpu::SurfacePoint s{p3[l], ng3[l], ns3[l], mats[l], ids[l], scene.materials[mats[l]], 0.0f};
-        if (t.aov && gpu::ray_bounce(rg[l]) == 0) t.aov[rg[l].pixel - fp.tile_offset] = gpu::aov_item(scene, hg[l], s);
+        if (t.aov && gpu::ray_bounce(rg[l]) == 0) t.aov[rg[l].pixel] = gpu::aov_item(scene, hg[l], s);
         if (t.next) {
           gpu::RayItem r2;
           if (gpu::reflection_item(scene, fp, rg[l], s, r2)) t.next[next++] = r2;
@@ -161,29 +161,28 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
   return next;
 }
 
-// raygen_item over P::W pixels at a time: the pixels' rows and columns and (above 1 spp) their
-// jitter come from the one-item code's integer and rng functions lane by lane; the camera ray,
-// the stage's float work, from camera_ray_at on lanes.
+// raygen_item over P::W pixels at a time: each pixel's place in the image and film (tile_pixel)
+// and (above 1 spp) its jitter come from the one-item code's integer and rng functions lane by
+// lane; the camera ray, the stage's float work, from camera_ray_at on lanes.
 void raygen_lanes(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
                   gpu::RayItem* out) {
   constexpr int W = P::W;
   alignas(64) float x[W], y[W];
+  std::uint32_t film[W];
   for (std::size_t i0 = 0; i0 < n; i0 += W) {
     const int cnt = int(std::min<std::size_t>(W, n - i0));
-    std::uint32_t pixel0 = fp.tile_offset + first + std::uint32_t(i0);
-    glm::uvec2 rc = gpu::exact_divmod(pixel0, fp.width);
     for (int l = 0; l < W; ++l) {
-      glm::vec2 off(0.5f, 0.5f);
-      if (fp.spp > 1u && l < cnt) {
-        std::uint32_t state = gpu::rng_seed(pixel0 + std::uint32_t(l), fp.sample_index, fp.seed);
+      x[l] = y[l] = 0.5f;
+      if (l >= cnt) continue;
+      const glm::uvec3 p = gpu::tile_pixel(fp, first + std::uint32_t(i0) + std::uint32_t(l));
+      glm::vec2 off(0.5f, 0.5f);  // sample_offset's pixel centre at 1 spp
+      if (fp.spp > 1u) {
+        std::uint32_t state = gpu::rng_seed(p.y * fp.width + p.x, fp.sample_index, fp.seed);
         off = gpu::sample_offset(fp.sample_index, fp.spp, state);
       }
-      x[l] = float(rc.y) + off.x;
-      y[l] = float(rc.x) + off.y;
-      if (++rc.y == fp.width) {  // the next pixel starts a row
-        rc.y = 0;
-        ++rc.x;
-      }
+      x[l] = float(p.x) + off.x;
+      y[l] = float(p.y) + off.y;
+      film[l] = p.z;
     }
     LaneVec3 o, d;
     gpu::lanes::camera_ray_at(cam, LaneFloat(P::load(x)), LaneFloat(P::load(y)), o, d);
@@ -193,7 +192,7 @@ void raygen_lanes(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint3
       r.origin = o3[l];
       r.tmax = gpu::RAIO_FAR;
       r.dir = d3[l];
-      r.pixel = pixel0 + std::uint32_t(l);
+      r.pixel = film[l];
       r.throughput = glm::vec3(1.0f);
       r.depth = 0u;
     }

@@ -14,12 +14,27 @@ const char* kernel_name(Kernel k) {
     case Kernel::fill_y: return "fill_y";
     case Kernel::raygen: return "raygen";
     case Kernel::shade_direction: return "shade_direction";
+    case Kernel::queue_args: return "queue_args";
     case Kernel::intersect: return "intersect";
     case Kernel::shade: return "shade";
     case Kernel::occlude: return "occlude";
   }
   return "?";
 }
+
+const char* access_name(Access a) {
+  switch (a) {
+    case Access::read: return "reads";
+    case Access::write: return "writes";
+    case Access::read_write: return "updates";
+    case Access::append: return "appends";
+    case Access::indirect: return "dispatches-from";
+  }
+  return "?";
+}
+
+bool reads(Access a) { return a != Access::write; }
+bool writes(Access a) { return a == Access::write || a == Access::read_write || a == Access::append; }
 
 BufferId FrameGraph::add_buffer(BufferDecl decl) {
   if (decl.name.empty() || find_buffer(decl.name) != kNoBuffer)
@@ -32,13 +47,18 @@ BufferId FrameGraph::add_buffer(BufferDecl decl) {
 PassId FrameGraph::add_pass(PassDecl decl) {
   for (const auto& p : passes_)
     if (p.name == decl.name) throw Error("frame graph", "pass name '" + decl.name + "' used twice");
-  auto check = [&](BufferId b) {
-    if (b >= buffers_.size())
+  bool indirect = false;
+  for (std::size_t i = 0; i < decl.uses.size(); ++i) {
+    const Use& u = decl.uses[i];
+    if (u.buffer >= buffers_.size())
       throw Error("frame graph", "pass '" + decl.name + "' names an undeclared buffer");
-  };
-  for (BufferId b : decl.reads) check(b);
-  for (BufferId b : decl.writes) check(b);
-  if (decl.items_from != kNoBuffer) check(decl.items_from);
+    for (std::size_t j = 0; j < i; ++j)
+      if (decl.uses[j].binding == u.binding)
+        throw Error("frame graph", "pass '" + decl.name + "' binds two buffers at binding " + std::to_string(u.binding));
+    indirect |= u.access == Access::indirect;
+  }
+  if ((decl.dispatch == Dispatch::indirect) != indirect)
+    throw Error("frame graph", "pass '" + decl.name + "': an indirect dispatch needs exactly an indirect-argument buffer");
   passes_.push_back(std::move(decl));
   compiled_ = false;
   return static_cast<PassId>(passes_.size() - 1);
@@ -59,12 +79,12 @@ void FrameGraph::compile() {
   for (std::size_t i = np; i-- > 0;) {
     const PassDecl& p = passes_[i];
     bool live = false;
-    for (BufferId w : p.writes)
-      if (buffers_[w].lifetime == Lifetime::persistent || needed.count(w)) live = true;
+    for (const Use& u : p.uses)
+      if (writes(u.access) && (buffers_[u.buffer].lifetime == Lifetime::persistent || needed.count(u.buffer))) live = true;
     if (!live) continue;
     culled_[i] = false;
-    for (BufferId r : p.reads) needed.insert(r);
-    if (p.items_from != kNoBuffer) needed.insert(p.items_from);
+    for (const Use& u : p.uses)
+      if (reads(u.access)) needed.insert(u.buffer);
   }
 
   // A transient buffer must be written before it is read, or the frame reads garbage.
@@ -73,13 +93,14 @@ void FrameGraph::compile() {
   for (std::size_t i = 0; i < np; ++i) {
     if (culled_[i]) continue;
     const PassDecl& p = passes_[i];
-    auto reads = p.reads;
-    if (p.items_from != kNoBuffer) reads.push_back(p.items_from);
-    for (BufferId r : reads)
-      if (buffers_[r].lifetime == Lifetime::transient && !written[r])
-        throw Error("frame graph", "pass '" + p.name + "' reads '" + buffers_[r].name +
-                                       "' before any pass writes it");
-    for (BufferId w : p.writes) written[w] = true;
+    for (const Use& u : p.uses) {
+      const BufferDecl& b = buffers_[u.buffer];
+      if (reads(u.access) && u.access != Access::append && b.lifetime == Lifetime::transient && !b.zeroed &&
+          !written[u.buffer])
+        throw Error("frame graph", "pass '" + p.name + "' reads '" + b.name + "' before any pass writes it");
+    }
+    for (const Use& u : p.uses)
+      if (writes(u.access)) written[u.buffer] = true;
     order_.push_back(static_cast<PassId>(i));
   }
 
@@ -99,39 +120,67 @@ void FrameGraph::compile() {
         if (e.buffer == b && e.producer == producer && e.hazard == h) return;
       out.push_back({b, producer, h});
     };
-    auto reads = p.reads;
-    if (p.items_from != kNoBuffer) reads.push_back(p.items_from);
-    for (BufferId r : reads)
-      if (last_writer[r] >= 0) add(r, static_cast<PassId>(last_writer[r]), Barrier::Hazard::read_after_write);
-    for (BufferId w : p.writes) {
-      bool also_read = std::find(reads.begin(), reads.end(), w) != reads.end();
-      for (PassId reader : readers_since[w])
-        if (reader != pid) add(w, reader, Barrier::Hazard::write_after_read);
-      if (last_writer[w] >= 0 && !also_read)
-        add(w, static_cast<PassId>(last_writer[w]), Barrier::Hazard::write_after_write);
+    for (const Use& u : p.uses)
+      if (reads(u.access) && last_writer[u.buffer] >= 0)
+        add(u.buffer, static_cast<PassId>(last_writer[u.buffer]), Barrier::Hazard::read_after_write);
+    for (const Use& u : p.uses) {
+      if (!writes(u.access)) continue;
+      for (PassId reader : readers_since[u.buffer])
+        if (reader != pid) add(u.buffer, reader, Barrier::Hazard::write_after_read);
+      if (last_writer[u.buffer] >= 0 && !reads(u.access))
+        add(u.buffer, static_cast<PassId>(last_writer[u.buffer]), Barrier::Hazard::write_after_write);
     }
-    for (BufferId r : reads) readers_since[r].push_back(pid);
-    for (BufferId w : p.writes) {
-      last_writer[w] = pid;
-      readers_since[w].clear();
+    for (const Use& u : p.uses)
+      if (reads(u.access)) readers_since[u.buffer].push_back(pid);
+    for (const Use& u : p.uses)
+      if (writes(u.access)) {
+        last_writer[u.buffer] = pid;
+        readers_since[u.buffer].clear();
+      }
+    for (const Use& u : p.uses) {
+      if (!touched[u.buffer]) lifetimes_[u.buffer].first = pos;
+      touched[u.buffer] = true;
+      lifetimes_[u.buffer].second = pos;
     }
-    auto touch = [&](BufferId b) {
-      if (!touched[b]) lifetimes_[b].first = pos;
-      touched[b] = true;
-      lifetimes_[b].second = pos;
-    };
-    for (BufferId r : reads) touch(r);
-    for (BufferId w : p.writes) touch(w);
   }
   compiled_ = true;
 }
 
 std::size_t FrameGraph::bytes_per_item(PassId p) const {
   std::size_t bytes = 0;
-  for (BufferId b : passes_[p].reads)
-    if (buffers_[b].lifetime == Lifetime::transient) bytes += buffers_[b].element_size;
-  for (BufferId b : passes_[p].writes) bytes += buffers_[b].element_size;
+  for (const Use& u : passes_[p].uses) {
+    const BufferDecl& b = buffers_[u.buffer];
+    if (b.zeroed || u.access == Access::indirect) continue;  // bookkeeping, not per item
+    if (reads(u.access) && b.lifetime == Lifetime::transient) bytes += b.element_size;
+    if (writes(u.access)) bytes += b.element_size;
+  }
   return bytes;
+}
+
+const Use* FrameGraph::use_at(PassId p, std::uint32_t binding) const {
+  for (const Use& u : passes_[p].uses)
+    if (u.binding == binding) return &u;
+  return nullptr;
+}
+
+BufferId FrameGraph::buffer_at(std::uint32_t binding) const {
+  for (PassId p : order_)
+    if (const Use* u = use_at(p, binding)) return u->buffer;
+  return kNoBuffer;
+}
+
+bool FrameGraph::read_by_any(BufferId b) const {
+  for (PassId p : order_)
+    for (const Use& u : passes_[p].uses)
+      if (u.buffer == b && reads(u.access) && u.access != Access::indirect) return true;
+  return false;
+}
+
+bool FrameGraph::used_as_indirect(BufferId b) const {
+  for (PassId p : order_)
+    for (const Use& u : passes_[p].uses)
+      if (u.buffer == b && u.access == Access::indirect) return true;
+  return false;
 }
 
 namespace {
@@ -151,8 +200,7 @@ std::string FrameGraph::to_text() const {
   for (std::size_t i = 0; i < buffers_.size(); ++i) {
     const auto& b = buffers_[i];
     os << "  buffer " << b.name << " : " << b.element_size << " B x " << b.capacity
-       << (b.lifetime == Lifetime::persistent ? " (persistent)" : " (transient)")
-       << (b.counted ? " [counted queue]" : "");
+       << (b.lifetime == Lifetime::persistent ? " (persistent)" : " (transient)") << (b.zeroed ? " [zeroed per tile]" : "");
     if (b.lifetime == Lifetime::transient)
       os << " live passes " << lifetimes_[i].first << ".." << lifetimes_[i].second;
     os << "\n";
@@ -163,11 +211,20 @@ std::string FrameGraph::to_text() const {
       os << "    barrier " << hazard_name(br.hazard) << " " << buffers_[br.buffer].name << " after "
          << passes_[br.producer].name << "\n";
     os << "  " << pos << ". " << p.name << " [" << kernel_name(p.kernel) << "]";
-    os << " reads";
-    for (BufferId r : p.reads) os << " " << buffers_[r].name;
-    os << " writes";
-    for (BufferId w : p.writes) os << " " << buffers_[w].name;
-    if (p.items_from != kNoBuffer) os << " items=count(" << buffers_[p.items_from].name << ")";
+    for (Access a : {Access::read, Access::read_write, Access::write, Access::append, Access::indirect}) {
+      bool first = true;
+      for (const Use& u : p.uses) {
+        if (u.access != a) continue;
+        os << (first ? std::string(" ") + access_name(a) : std::string()) << " " << buffers_[u.buffer].name << "@" << u.binding;
+        first = false;
+      }
+    }
+    switch (p.dispatch) {
+      case Dispatch::tile_pixels: os << " dispatch=tile_pixels"; break;
+      case Dispatch::single: os << " dispatch=1"; break;
+      case Dispatch::indirect: os << " dispatch=indirect[" << p.bounce << "]"; break;
+    }
+    if (p.items_word >= 0) os << " items=word " << p.items_word;
     os << "\n";
   }
   for (std::size_t i = 0; i < passes_.size(); ++i)
@@ -184,8 +241,10 @@ std::string FrameGraph::to_graphviz() const {
   for (PassId pid : order_) {
     const PassDecl& p = passes_[pid];
     os << "  p" << pid << " [shape=box,style=filled,fillcolor=\"#dde8ff\",label=\"" << p.name << "\"];\n";
-    for (BufferId r : p.reads) os << "  b" << r << " -> p" << pid << ";\n";
-    for (BufferId w : p.writes) os << "  p" << pid << " -> b" << w << ";\n";
+    for (const Use& u : p.uses) {
+      if (reads(u.access)) os << "  b" << u.buffer << " -> p" << pid << (u.access == Access::indirect ? " [style=dashed]" : "") << ";\n";
+      if (writes(u.access)) os << "  p" << pid << " -> b" << u.buffer << ";\n";
+    }
   }
   os << "}\n";
   return os.str();

@@ -4,94 +4,137 @@
 
 #include <glm/glm.hpp>
 
+#include "error.h"
+#include "shared/bindings.h"
 #include "shared/layout.h"
 
 namespace raio {
+
+using namespace gpu;
 
 RenderGraph build_frame_graph(const FramePlanOptions& o) {
   RenderGraph rg;
   rg.options = o;
   FrameGraph& g = rg.graph;
   const std::size_t n = o.tile_pixels;
-  rg.film = g.add_buffer({"film", sizeof(glm::vec4), n, Lifetime::persistent, false});
+  const std::size_t film_pixels = o.film_pixels ? o.film_pixels : n;
+  const BufferId film = g.add_buffer({"film", sizeof(glm::vec4), film_pixels, Lifetime::persistent});
+  const Use film_rw{film, Access::read_write, RAIO_BIND_FILM};
 
   if (o.kind == FrameKind::fill_x || o.kind == FrameKind::fill_y) {
-    bool x = o.kind == FrameKind::fill_x;
-    g.add_pass({x ? "fill_x" : "fill_y", "fill", x ? Kernel::fill_x : Kernel::fill_y, {}, {rg.film}});
+    const bool x = o.kind == FrameKind::fill_x;
+    g.add_pass({x ? "fill_x" : "fill_y", "fill", x ? Kernel::fill_x : Kernel::fill_y, {film_rw}});
     g.compile();
     return rg;
   }
 
-  rg.rays[0] = g.add_buffer({"rays.a", sizeof(gpu::RayItem), n, Lifetime::transient, true});
+  auto queue = [&](const char* name, std::size_t element, std::size_t per_pixel) {
+    BufferDecl d{name, element, per_pixel * n};
+    d.per_pixel = per_pixel;
+    return g.add_buffer(d);
+  };
+  const BufferId rays_a = queue("rays.a", sizeof(RayItem), 1);
   if (o.kind == FrameKind::ray_direction) {
-    g.add_pass({"raygen", "raygen", Kernel::raygen, {}, {rg.rays[0]}});
-    g.add_pass({"shade", "shade", Kernel::shade_direction, {rg.rays[0]}, {rg.film}, rg.rays[0]});
+    g.add_pass({"raygen", "raygen", Kernel::raygen, {{rays_a, Access::write, RAIO_BIND_RAYS_IN}}});
+    g.add_pass({"shade", "shade", Kernel::shade_direction, {{rays_a, Access::read, RAIO_BIND_RAYS_IN}, film_rw}});
     g.compile();
     return rg;
   }
 
-  rg.triangles = g.add_buffer({"triangles", sizeof(gpu::Triangle), o.triangles, Lifetime::persistent, false});
-  if (o.bvh) rg.nodes = g.add_buffer({"bvh_nodes", sizeof(gpu::BvhNode), o.nodes, Lifetime::persistent, false});
-  if (o.normals)
-    rg.normals = g.add_buffer({"normals", sizeof(gpu::TriangleNormals), o.triangles, Lifetime::persistent, false});
-  rg.materials = g.add_buffer({"materials", sizeof(gpu::Material), o.materials, Lifetime::persistent, false});
-  if (o.light_count > 0)
-    rg.lights = g.add_buffer({"lights", sizeof(gpu::Light), o.light_count, Lifetime::persistent, false});
-  if (o.aov) rg.aov = g.add_buffer({"aov", sizeof(gpu::AovItem), n, Lifetime::persistent, false});
-  if (o.bounces > 0) rg.rays[1] = g.add_buffer({"rays.b", sizeof(gpu::RayItem), n, Lifetime::transient, true});
-  rg.hits = g.add_buffer({"hits", sizeof(gpu::HitItem), n, Lifetime::transient, false});
-  if (o.light_count > 0)
-    rg.shadows = g.add_buffer({"shadows", sizeof(gpu::ShadowItem), n * o.light_count, Lifetime::transient, false});
+  if (o.bounces > RAIO_MAX_DEPTH)
+    throw Error("--depth", std::to_string(o.bounces) + " is out of range (0.." + std::to_string(RAIO_MAX_DEPTH) + ")");
+  const BufferId triangles = g.add_buffer({"triangles", sizeof(Triangle), o.triangles, Lifetime::persistent});
+  const BufferId nodes =
+      o.bvh ? g.add_buffer({"bvh_nodes", sizeof(BvhNode), o.nodes, Lifetime::persistent}) : kNoBuffer;
+  const BufferId normals =
+      o.normals ? g.add_buffer({"normals", sizeof(TriangleNormals), o.triangles, Lifetime::persistent}) : kNoBuffer;
+  const BufferId materials = g.add_buffer({"materials", sizeof(Material), o.materials, Lifetime::persistent});
+  const BufferId lights =
+      o.light_count > 0 ? g.add_buffer({"lights", sizeof(Light), o.light_count, Lifetime::persistent}) : kNoBuffer;
+  const BufferId aov = o.aov ? g.add_buffer({"aov", sizeof(AovItem), film_pixels, Lifetime::persistent}) : kNoBuffer;
+  const BufferId rays_b = o.bounces > 0 ? queue("rays.b", sizeof(RayItem), 1) : kNoBuffer;
+  const BufferId hits = queue("hits", sizeof(HitItem), 1);
+  const BufferId shadows = o.light_count > 0 ? queue("shadows", sizeof(ShadowItem), o.light_count) : kNoBuffer;
+  // Queue counts and the tile's totals, and the dispatch arguments of every bounce after the
+  // camera rays: written on the device by the bookkeeping pass, never read by the host
+  // between stages.
+  BufferDecl counters_decl{"counters", sizeof(std::uint32_t), RAIO_COUNTER_WORDS};
+  counters_decl.zeroed = true;
+  const BufferId counters = g.add_buffer(counters_decl);
+  const BufferId dispatch = g.add_buffer({"dispatch", 3 * sizeof(std::uint32_t), o.bounces + 1});
 
-  // Scene buffers every intersecting pass reads, in binding order.
-  std::vector<BufferId> geometry = {rg.triangles};
-  if (o.bvh) geometry.push_back(rg.nodes);
+  std::vector<Use> geometry = {{triangles, Access::read, RAIO_BIND_TRIANGLES}};
+  if (o.bvh) geometry.push_back({nodes, Access::read, RAIO_BIND_NODES});
 
   // Textures and the per-triangle inputs of materials that vary: what shade reads besides the
-  // material table, and what an alpha test in intersect/occlude reads too.
-  std::vector<BufferId> inputs;
-  auto scene_buffer = [&](const char* name, std::size_t bytes, std::size_t count) {
-    const BufferId id = g.add_buffer({name, bytes, count, Lifetime::persistent, false});
-    inputs.push_back(id);
-    return id;
+  // material table, and what an alpha test in intersect/occlude reads too. Each is read at its
+  // own texel binding (kernels/shared/bindings.h).
+  std::vector<Use> inputs;
+  auto scene_buffer = [&](const char* name, std::size_t bytes, std::size_t count, std::uint32_t binding) {
+    const BufferId id = g.add_buffer({name, bytes, count, Lifetime::persistent});
+    inputs.push_back({id, Access::read, binding});
   };
-  if (o.texel_words > 0) rg.texel_pool = scene_buffer("texel_pool", 4, o.texel_words);
-  if (o.texture_refs > 0) rg.texture_refs = scene_buffer("texture_refs", sizeof(gpu::TextureRef), o.texture_refs);
+  if (o.texel_words > 0) scene_buffer("texel_pool", 4, o.texel_words, RAIO_BIND_TEXEL_POOL);
+  if (o.texture_refs > 0) scene_buffer("texture_refs", sizeof(TextureRef), o.texture_refs, RAIO_BIND_TEXTURE_REFS);
   if (o.shading_materials > 0) {
-    rg.shading_materials = scene_buffer("shading_materials", sizeof(gpu::ShadingMaterial), o.shading_materials);
-    rg.uvs = scene_buffer("uvs", sizeof(gpu::TriangleUVs), o.triangles);
-    if (o.colors) rg.colors = scene_buffer("colors", sizeof(gpu::TriangleColors), o.triangles);
-    if (o.tangents) rg.tangents = scene_buffer("tangents", sizeof(gpu::TriangleTangents), o.triangles);
+    scene_buffer("shading_materials", sizeof(ShadingMaterial), o.shading_materials, RAIO_BIND_SHADING_MATERIALS);
+    scene_buffer("uvs", sizeof(TriangleUVs), o.triangles, RAIO_BIND_UVS);
+    if (o.colors) scene_buffer("colors", sizeof(TriangleColors), o.triangles, RAIO_BIND_COLORS);
+    if (o.tangents) scene_buffer("tangents", sizeof(TriangleTangents), o.triangles, RAIO_BIND_TANGENTS);
   }
   if (o.hit_filter) geometry.insert(geometry.end(), inputs.begin(), inputs.end());
 
-  g.add_pass({"raygen", "raygen", Kernel::raygen, {}, {rg.rays[0]}});
+  g.add_pass({"raygen", "raygen", Kernel::raygen, {{rays_a, Access::write, RAIO_BIND_RAYS_IN}}});
   for (std::uint32_t b = 0; b <= o.bounces; ++b) {
     const std::string sfx = "." + std::to_string(b);
-    BufferId in = rg.rays[b % 2];
-    BufferId out = (b < o.bounces) ? rg.rays[(b + 1) % 2] : kNoBuffer;
+    const BufferId in = (b % 2) ? rays_b : rays_a;
+    const BufferId out = b < o.bounces ? ((b % 2) ? rays_a : rays_b) : kNoBuffer;
+    // Bounce 0 runs one item per tile pixel; later bounces as many as the last shade appended.
+    const Dispatch dispatch_kind = b == 0 ? Dispatch::tile_pixels : Dispatch::indirect;
+    auto counted = [&](PassDecl p) {
+      if (b > 0) p.uses.push_back({dispatch, Access::indirect, RAIO_BIND_DISPATCH});
+      p.dispatch = dispatch_kind;
+      p.bounce = b;
+      return p;
+    };
 
-    PassDecl isect{"intersect" + sfx, "intersect", Kernel::intersect, geometry, {rg.hits}, in, b};
-    isect.reads.push_back(in);
-    g.add_pass(isect);
+    PassDecl args{"queue_args" + sfx, "", Kernel::queue_args,
+                  {{counters, Access::read_write, RAIO_BIND_COUNTERS}, {dispatch, Access::write, RAIO_BIND_DISPATCH}}};
+    args.dispatch = Dispatch::single;
+    args.bounce = b;
+    g.add_pass(args);
 
-    PassDecl shade{"shade" + sfx, "shade", Kernel::shade, {rg.triangles, rg.materials}, {rg.film}, in, b};
-    if (o.normals) shade.reads.push_back(rg.normals);
-    shade.reads.insert(shade.reads.end(), inputs.begin(), inputs.end());
-    if (o.light_count > 0) shade.reads.push_back(rg.lights);
-    shade.reads.push_back(in);
-    shade.reads.push_back(rg.hits);
-    shade.reads.push_back(rg.film);
-    if (o.light_count > 0) shade.writes.push_back(rg.shadows);
-    if (out != kNoBuffer) shade.writes.push_back(out);
-    if (b == 0 && o.aov) shade.writes.push_back(rg.aov);
-    g.add_pass(shade);
+    PassDecl isect{"intersect" + sfx, "intersect", Kernel::intersect, geometry};
+    isect.uses.push_back({in, Access::read, RAIO_BIND_RAYS_IN});
+    isect.uses.push_back({counters, Access::read, RAIO_BIND_COUNTERS});
+    isect.uses.push_back({hits, Access::write, RAIO_BIND_HITS});
+    isect.items_word = std::int32_t(RAIO_COUNTER_RAY_TOTAL + b);
+    g.add_pass(counted(isect));
+
+    PassDecl shade{"shade" + sfx, "shade", Kernel::shade,
+                   {{triangles, Access::read, RAIO_BIND_TRIANGLES}, {materials, Access::read, RAIO_BIND_MATERIALS}}};
+    if (o.normals) shade.uses.push_back({normals, Access::read, RAIO_BIND_NORMALS});
+    shade.uses.insert(shade.uses.end(), inputs.begin(), inputs.end());
+    if (o.light_count > 0) shade.uses.push_back({lights, Access::read, RAIO_BIND_LIGHTS});
+    shade.uses.push_back({in, Access::read, RAIO_BIND_RAYS_IN});
+    shade.uses.push_back({hits, Access::read, RAIO_BIND_HITS});
+    shade.uses.push_back(film_rw);
+    // Mirror rays are appended to the next queue through its count.
+    shade.uses.push_back({counters, out != kNoBuffer ? Access::append : Access::read, RAIO_BIND_COUNTERS});
+    if (o.light_count > 0) shade.uses.push_back({shadows, Access::write, RAIO_BIND_SHADOWS});
+    if (out != kNoBuffer) shade.uses.push_back({out, Access::write, RAIO_BIND_RAYS_OUT});
+    if (b == 0 && o.aov) shade.uses.push_back({aov, Access::write, RAIO_BIND_AOV});
+    shade.items_word = std::int32_t(RAIO_COUNTER_RAY_TOTAL + b);
+    g.add_pass(counted(shade));
 
     if (o.light_count > 0) {
-      PassDecl occ{"occlude" + sfx, "occlude", Kernel::occlude, geometry, {rg.film}, in, b};
-      occ.reads.push_back(rg.shadows);
-      occ.reads.push_back(rg.film);
-      g.add_pass(occ);
+      PassDecl occ{"occlude" + sfx, "occlude", Kernel::occlude, geometry};
+      occ.uses.push_back({in, Access::read, RAIO_BIND_RAYS_IN});
+      occ.uses.push_back({shadows, Access::read, RAIO_BIND_SHADOWS});
+      occ.uses.push_back(film_rw);
+      occ.uses.push_back({counters, Access::append, RAIO_BIND_COUNTERS});  // the shadow rays it tested
+      occ.items_word = std::int32_t(RAIO_COUNTER_SHADOW_TOTAL + b);
+      g.add_pass(counted(occ));
     }
   }
   g.compile();

@@ -1,6 +1,6 @@
-// The frames Raio renders, as frame graphs: the full chain (raygen -> intersect -> shade ->
-// occlude, repeated per mirror bounce) and the paper's reduced tests (F5/F6 fills, F7 ray
-// directions). Every executor runs these graphs; none has a special path for a test.
+// The frames Raio renders, as frame graphs: the full chain (raygen, then per mirror bounce the
+// queue bookkeeping, intersect, shade and occlude) and the paper's reduced tests (F5/F6 fills,
+// F7 ray directions). Every executor runs these graphs; none has a special path for a test.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -18,7 +18,8 @@ enum class FrameKind {
 
 struct FramePlanOptions {
   FrameKind kind = FrameKind::render;
-  std::size_t tile_pixels = 0;
+  std::size_t tile_pixels = 0;  // the largest tile a device runs: capacity of the wavefront queues
+  std::size_t film_pixels = 0;  // pixels of the frame's region: film and AOV (0: tile_pixels)
   std::uint32_t light_count = 0;
   std::uint32_t bounces = 0;  // mirror bounces after the camera ray; 0 when nothing reflects
   bool aov = false;
@@ -35,26 +36,12 @@ struct FramePlanOptions {
   bool colors = false, tangents = false, hit_filter = false;
 };
 
-// Buffer ids of the standard graph, kNoBuffer where the frame has no such buffer.
 struct RenderGraph {
   FrameGraph graph;
   FramePlanOptions options;
-  BufferId triangles = kNoBuffer;
-  BufferId nodes = kNoBuffer;
-  BufferId normals = kNoBuffer;
-  BufferId materials = kNoBuffer;
-  BufferId lights = kNoBuffer;
-  BufferId film = kNoBuffer;  // vec4 per tile pixel: radiance summed over samples
-  BufferId aov = kNoBuffer;   // AovItem per tile pixel
-  BufferId rays[2] = {kNoBuffer, kNoBuffer};  // ping-pong ray queues (counted)
-  BufferId hits = kNoBuffer;
-  BufferId shadows = kNoBuffer;  // light_count slots per ray
-  // Shading-input scene buffers (kNoBuffer when the scene has none).
-  BufferId texel_pool = kNoBuffer, texture_refs = kNoBuffer, shading_materials = kNoBuffer;
-  BufferId uvs = kNoBuffer, colors = kNoBuffer, tangents = kNoBuffer;
 };
 
-// Builds and compiles the graph.
+// Builds and compiles the graph. Throws Error("--depth") past the tracked bounces.
 RenderGraph build_frame_graph(const FramePlanOptions& options);
 
 }  // namespace raio

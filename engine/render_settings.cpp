@@ -19,6 +19,9 @@ void validate(const RenderSettings& s) {
                                           " pixels: more than the limit of 2^28 (268435456)");
   if (s.spp == 0 || s.spp > kMaxSpp)
     throw Error("--spp", std::to_string(s.spp) + " is out of range (1.." + std::to_string(kMaxSpp) + ")");
+  if (!s.region.empty() && (std::uint64_t(s.region.x) + s.region.w > s.width || std::uint64_t(s.region.y) + s.region.h > s.height))
+    throw Error("region", s.region.text() + " lies outside the " + std::to_string(s.width) + "x" +
+                              std::to_string(s.height) + " image");
   auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   if (!finite3(s.background) || s.background.x < 0 || s.background.y < 0 || s.background.z < 0)
     throw Error("--background", "must be three finite numbers >= 0");
@@ -31,6 +34,31 @@ void validate(const RenderSettings& s) {
     throw Error("--ambient", "'env' needs --environment FILE");
   if (s.depth > kMaxDepth)
     throw Error("--depth", std::to_string(s.depth) + " is out of range (0.." + std::to_string(kMaxDepth) + ")");
+}
+
+IntersectMethod parse_intersect_method(const std::string& t) {
+  if (t == "watertight") return IntersectMethod::watertight;
+  if (t == "mt-epsilon") return IntersectMethod::mt_epsilon;
+  throw Error("--intersect", "unknown method '" + t + "' (watertight, mt-epsilon)");
+}
+
+const char* intersect_method_name(IntersectMethod m) {
+  return m == IntersectMethod::watertight ? "watertight" : "mt-epsilon";
+}
+
+Accel parse_accel(const std::string& t) {
+  if (t == "auto") return Accel::auto_select;
+  if (t == "bvh") return Accel::bvh;
+  if (t == "list") return Accel::list;
+  throw Error("--accel", "unknown acceleration '" + t + "' (auto, bvh, list)");
+}
+
+const char* accel_name(Accel a) {
+  switch (a) {
+    case Accel::list: return "list";
+    case Accel::bvh: return "bvh";
+    default: return "auto";
+  }
 }
 
 void validate_threads(long threads, const char* flag, long min_threads) {

@@ -7,6 +7,7 @@
 #include "camera_setup.h"
 #include "error.h"
 #include "sky_setup.h"
+#include "tile_scheduler.h"
 
 namespace raio {
 
@@ -73,10 +74,11 @@ gpu::FrameParams frame_params(const RenderJob& job) {
   return fp;
 }
 
-RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels) {
+RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels, std::size_t film_pixels) {
   FramePlanOptions o;
   o.kind = job.settings.kind;
   o.tile_pixels = tile_pixels;
+  o.film_pixels = film_pixels;
   o.light_count = std::uint32_t(job.prepared.lights.size());
   o.bounces = job.prepared.has_mirrors ? job.settings.depth : 0u;
   o.aov = job.settings.aov;
@@ -94,104 +96,182 @@ RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels) {
   return build_frame_graph(o);
 }
 
+PixelRect frame_region(const RenderSettings& s) {
+  return s.region.empty() ? PixelRect{0, 0, s.width, s.height} : s.region;
+}
+
+const std::vector<std::string>& stage_names() {
+  static const std::vector<std::string> names = {"fill", "raygen", "intersect", "shade", "occlude"};
+  return names;
+}
+
+std::vector<StageStat> stages_of(const std::vector<PassTime>& passes) {
+  std::vector<StageStat> out;
+  for (const std::string& name : stage_names()) {
+    StageStat st{name};
+    bool any = false;
+    for (const PassTime& p : passes) {
+      if (p.stage != name) continue;
+      any = true;
+      st.ms += p.ms;
+      st.items += p.items;
+      st.bytes += p.bytes;
+    }
+    if (any) out.push_back(st);
+  }
+  return out;
+}
+
 namespace {
+
 std::uint32_t bounce_of(const std::string& pass) {
   auto dot = pass.rfind('.');
   if (dot == std::string::npos) return 0;
   return std::uint32_t(std::stoul(pass.substr(dot + 1)));
 }
+
+void add_passes(std::vector<PassTime>& into, const std::vector<PassTime>& add) {
+  for (const PassTime& p : add) {
+    auto it = std::find_if(into.begin(), into.end(), [&](const PassTime& q) { return q.pass == p.pass; });
+    if (it == into.end()) {
+      into.push_back(p);
+      continue;
+    }
+    it->ms += p.ms;
+    it->items += p.items;
+    it->bytes += p.bytes;
+  }
+}
+
+// Rows of `region` in bands whose films every device can hold.
+std::vector<PixelRect> bands_of(const PixelRect& region, std::size_t max_pixels) {
+  if (region.pixels() <= max_pixels) return {region};
+  const std::size_t rows = max_pixels / region.w;
+  if (rows == 0)
+    throw Error("render", "a row of " + std::to_string(region.w) + " pixels is more than a device's film holds (" +
+                              std::to_string(max_pixels) + " pixels)");
+  std::vector<PixelRect> out;
+  for (std::uint32_t y = region.y; y < region.y + region.h; y += std::uint32_t(rows))
+    out.push_back({region.x, y, region.w, std::min<std::uint32_t>(std::uint32_t(rows), region.y + region.h - y)});
+  return out;
+}
+
 }  // namespace
+
+FrameStats frame_stats(const std::vector<RenderRun>& runs, std::size_t region_pixels) {
+  FrameStats st;
+  if (runs.empty()) return st;
+  const std::size_t n = runs.front().devices.size();
+  st.devices.resize(n);
+  for (const RenderRun& run : runs) {
+    st.frame_ms += run.ms;
+    st.tiles += run.tiles;
+    for (std::size_t d = 0; d < n; ++d) {
+      const DeviceRun& r = run.devices[d];
+      DeviceStats& ds = st.devices[d];
+      ds.id = r.id;
+      ds.name = r.name;
+      ds.device = r.device;
+      ds.tiles += r.tiles;
+      ds.pixels += r.pixels;
+      ds.share += region_pixels ? double(r.resolved_pixels) / double(region_pixels) : 0.0;
+      ds.busy_ms += r.busy_ms;
+      ds.idle_ms += r.idle_ms;
+      ds.transfers.to_host += r.transfers.to_host;
+      ds.transfers.to_device += r.transfers.to_device;
+      add_passes(ds.passes, r.passes);
+      ds.log.insert(ds.log.end(), r.log.begin(), r.log.end());
+      ds.failed = ds.failed || r.failed;
+      if (!r.error.empty()) ds.error = r.error;
+    }
+  }
+  for (DeviceStats& ds : st.devices) {
+    ds.stages = stages_of(ds.passes);
+    add_passes(st.passes, ds.passes);
+    st.bytes_host_device += ds.transfers.total();
+    st.backend += (st.backend.empty() ? "" : "+") + ds.name;
+    st.device += (st.device.empty() ? "" : "; ") + ds.device;
+    if (ds.failed)
+      st.warnings.push_back("device " + ds.id + " failed during the frame (" + ds.error +
+                            "); the other devices finished its tiles");
+  }
+  st.stages = stages_of(st.passes);
+  for (const PassTime& p : st.passes) {
+    if (p.stage == "raygen") st.primary_rays += p.items;
+    if (p.stage == "occlude") st.shadow_rays += p.items;
+    if (p.stage == "intersect" && bounce_of(p.pass) > 0) st.reflection_rays += p.items;
+  }
+  return st;
+}
+
+RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const FrameCallbacks& cb) {
+  const RenderSettings& s = job.settings;
+  const PixelRect region = frame_region(s);
+  const std::uint32_t lights = std::uint32_t(job.prepared.lights.size());
+  RenderResult out;
+  out.region = region;
+  out.width = region.w;
+  out.height = region.h;
+  const bool keep = !cb.sink;
+  if (keep) out.image.assign(region.pixels(), glm::vec3(0.0f));
+  if (keep && s.aov) out.aov.assign(region.pixels(), {});
+
+  const auto t0 = std::chrono::steady_clock::now();
+  // A sink takes the image band by band, so the host film (and the band handed over) is kept
+  // to a band's size instead of the frame's.
+  std::size_t band_pixels = devices.max_region_pixels(lights);
+  if (!keep)
+    band_pixels = std::min(band_pixels, std::max<std::size_t>(region.w, s.max_tile_pixels ? s.max_tile_pixels : kSinkBandPixels));
+  const std::vector<PixelRect> bands = bands_of(region, band_pixels);
+  std::vector<RenderRun> runs;
+  HostFilm& host = devices.host_film();
+  const float inv = 1.0f / float(s.spp);
+  std::vector<glm::vec3> mean;
+  double sink_ms = 0.0;
+  std::size_t done = 0;
+  for (const PixelRect& band : bands) {
+    host.reset(band, s.aov);
+    FrameInput in;
+    in.fp = frame_params(job);
+    in.camera = job.camera;
+    in.host = &host;
+    in.max_tile_pixels = s.max_tile_pixels;
+    in.graph = [&](std::size_t tile, std::size_t film) { return graph_for(job, tile, film); };
+    devices.begin(in);
+    if (cb.started) cb.started(devices);
+    const double before = double(done), whole = double(region.pixels());
+    runs.push_back(devices.render(0, s.spp, [&](double f) {
+      if (cb.progress) cb.progress((before + f * double(band.pixels())) / whole);
+    }));
+    done += band.pixels();
+    // The renderer scales by 1/spp as a float multiply (the preview does the same, so its
+    // image after N samples is this one bit for bit).
+    const std::size_t at = std::size_t(band.y - region.y) * region.w;
+    if (keep) {
+      for (std::size_t i = 0; i < band.pixels(); ++i) out.image[at + i] = glm::vec3(host.sums[i]) * inv;
+      if (s.aov) std::copy(host.aov.begin(), host.aov.end(), out.aov.begin() + std::ptrdiff_t(at));
+      continue;
+    }
+    mean.resize(band.pixels());
+    for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
+    const auto w0 = std::chrono::steady_clock::now();
+    cb.sink(at, mean, {host.aov.data(), s.aov ? band.pixels() : 0});
+    // The frame time is the render's: what the sink spends (writing the image) is not in it.
+    sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+  }
+  out.stats = frame_stats(runs, region.pixels());
+  out.stats.frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - sink_ms;
+  return out;
+}
 
 RenderResult render_frame(const RenderJob& job, Backend& backend, const std::function<void(double)>& progress,
                           const TileSink& sink) {
-  const RenderSettings& s = job.settings;
-  const std::size_t pixels = std::size_t(s.width) * s.height;
-  std::size_t tile = backend.max_tile_pixels(std::uint32_t(job.prepared.lights.size()));
-  tile = std::min<std::size_t>(tile, s.max_tile_pixels ? s.max_tile_pixels : (1u << 20));
-  tile = std::max<std::size_t>(1, std::min(tile, pixels));
-  const RenderGraph graph = graph_for(job, tile);
-  gpu::FrameParams fp = frame_params(job);
-
-  RenderResult out;
-  out.width = s.width;
-  out.height = s.height;
-  if (!sink) out.image.assign(pixels, glm::vec3(0.0f));
-  if (s.aov && !sink) out.aov.assign(pixels, {});
-  std::vector<glm::vec3> mean(sink ? tile : 0);
-  std::vector<glm::vec4> film(tile);
-  std::vector<gpu::AovItem> aov(s.aov ? tile : 0);
-
-  // Enough calls for a useful progress bar, few enough that per-call overhead stays small.
-  const std::size_t tiles = (pixels + tile - 1) / tile;
-  const std::uint32_t chunk = std::max<std::uint32_t>(1, std::uint32_t(s.spp * tiles / 64));
-  std::map<std::string, PassTime> per_pass;
-  std::vector<std::string> pass_order;
-  const auto t0 = std::chrono::steady_clock::now();
-  double sink_ms = 0.0;
-  std::size_t done = 0;
-  const std::size_t total = tiles * s.spp;
-  for (std::size_t t = 0; t < tiles; ++t) {
-    const std::size_t offset = t * tile;
-    const std::size_t count = std::min(tile, pixels - offset);
-    std::fill(film.begin(), film.end(), glm::vec4(0.0f));
-    fp.tile_offset = std::uint32_t(offset);
-    fp.tile_pixels = std::uint32_t(count);
-    for (std::uint32_t s0 = 0; s0 < s.spp; s0 += chunk) {
-      const std::uint32_t n = std::min(chunk, s.spp - s0);
-      fp.sample_index = s0;
-      std::vector<PassTime> times;
-      backend.render_tile(graph, fp, n, job.camera, {film.data(), s.aov ? aov.data() : nullptr}, times);
-      for (auto& pt : times) {
-        auto [it, fresh] = per_pass.try_emplace(pt.pass, pt);
-        if (fresh) {
-          pass_order.push_back(pt.pass);
-        } else {
-          it->second.ms += pt.ms;
-          it->second.items += pt.items;
-          it->second.bytes += pt.bytes;
-        }
-      }
-      done += n;
-      if (progress) progress(double(done) / double(total));
-    }
-    const float inv = 1.0f / float(s.spp);
-    if (sink) {
-      for (std::size_t i = 0; i < count; ++i) mean[i] = glm::vec3(film[i]) * inv;
-      const auto w0 = std::chrono::steady_clock::now();
-      sink(offset, {mean.data(), count}, {aov.data(), s.aov ? count : 0});
-      // The frame time is the render's: what the sink spends (writing the image) is not in it.
-      sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
-      continue;
-    }
-    for (std::size_t i = 0; i < count; ++i) out.image[offset + i] = glm::vec3(film[i]) * inv;
-    if (s.aov) std::copy(aov.begin(), aov.begin() + std::ptrdiff_t(count), out.aov.begin() + std::ptrdiff_t(offset));
-  }
-  const auto t1 = std::chrono::steady_clock::now();
-
-  FrameStats& st = out.stats;
-  st.backend = backend.name();
-  st.device = backend.device();
-  st.frame_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() - sink_ms;
-  st.tiles = tiles;
-  static const char* kStages[] = {"fill", "raygen", "intersect", "shade", "occlude"};
-  for (const char* name : kStages) {
-    StageStat ss{name};
-    bool any = false;
-    for (const auto& p : pass_order) {
-      const PassTime& pt = per_pass[p];
-      if (pt.stage != name) continue;
-      any = true;
-      ss.ms += pt.ms;
-      ss.items += pt.items;
-      ss.bytes += pt.bytes;
-      if (pt.stage == "raygen") st.primary_rays += pt.items;
-      if (pt.stage == "occlude") st.shadow_rays += pt.items;
-      if (pt.stage == "intersect" && bounce_of(pt.pass) > 0) st.reflection_rays += pt.items;
-    }
-    if (any) st.stages.push_back(ss);
-  }
-  for (const auto& p : pass_order) st.passes.push_back(per_pass[p]);
-  return out;
+  TileScheduler one({&backend});
+  FrameCallbacks cb;
+  cb.progress = progress;
+  cb.sink = sink;
+  return render_frame(job, one, cb);
 }
 
 }  // namespace raio

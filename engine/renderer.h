@@ -1,9 +1,10 @@
-// One render from start to end, backend-neutral: fit the scene (camera, lights, acceleration),
-// split the image into tiles the backend can hold, run the frame graph per tile and sample,
-// and gather the image, the AOVs and the per-stage record.
+// One render from start to end, device-neutral: fit the scene (camera, lights, acceleration),
+// hand the frame's region to the tile scheduler (every device at once), and gather the image,
+// the AOVs and the per-device and per-stage record.
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <span>
 #include <string>
 #include <vector>
@@ -11,9 +12,11 @@
 #include <glm/glm.hpp>
 
 #include "backend.h"
+#include "pixel_rect.h"
 #include "prepared_scene.h"
 #include "render_settings.h"
 #include "scene.h"
+#include "tile_scheduler.h"
 
 namespace raio {
 
@@ -24,16 +27,41 @@ struct StageStat {
   std::uint64_t bytes = 0;
 };
 
+// The stages in pipeline order: the one list every report (stats, profile, preview) uses.
+const std::vector<std::string>& stage_names();
+// Passes summed per stage, in stage order; stages with no pass are left out.
+std::vector<StageStat> stages_of(const std::vector<PassTime>& passes);
+
+// One device's part of a frame.
+struct DeviceStats {
+  std::string id;      // "cpu", "vulkan:0": the device list's name for it
+  std::string name;    // backend: cpu or vulkan
+  std::string device;  // hardware and driver
+  std::size_t tiles = 0;
+  std::uint64_t pixels = 0;  // pixels of the tiles it rendered
+  double share = 0.0;        // fraction of the frame's pixels its film delivered
+  double busy_ms = 0.0, idle_ms = 0.0;
+  Transfers transfers;  // host <-> device bytes of the frame
+  std::vector<StageStat> stages;
+  std::vector<PassTime> passes;
+  std::vector<TileRecord> log;  // one record per tile, for traces
+  bool failed = false;
+  std::string error;
+};
+
 struct FrameStats {
-  std::string backend;
-  std::string device;
+  std::string backend;  // the devices' backends, "+"-joined: cpu, vulkan, cpu+vulkan
+  std::string device;   // every device's description, "; "-joined
   double frame_ms = 0.0;
-  std::vector<StageStat> stages;  // in pipeline order
+  std::vector<StageStat> stages;  // in pipeline order, summed over devices
   std::vector<PassTime> passes;   // every pass of every tile, summed per pass name
   std::uint64_t primary_rays = 0;
   std::uint64_t shadow_rays = 0;
   std::uint64_t reflection_rays = 0;
   std::size_t tiles = 0;
+  std::uint64_t bytes_host_device = 0;
+  std::vector<DeviceStats> devices;
+  std::vector<std::string> warnings;  // a device that failed during the frame, and why
   double mrays_per_s() const;
 };
 
@@ -48,9 +76,10 @@ struct RenderJob {
 };
 
 struct RenderResult {
-  std::uint32_t width = 0;
+  PixelRect region;  // the pixels of the image rendered (settings.region, or all of it)
+  std::uint32_t width = 0;  // of the region
   std::uint32_t height = 0;
-  std::vector<glm::vec3> image;     // mean radiance per pixel, row-major from the top
+  std::vector<glm::vec3> image;     // mean radiance per pixel of the region, row-major from its top
   std::vector<gpu::AovItem> aov;    // empty unless settings.aov
   FrameStats stats;
 };
@@ -59,19 +88,37 @@ struct RenderResult {
 // light when the scene has none, builds the acceleration structure.
 RenderJob make_render_job(const Scene& scene, const RenderSettings& settings);
 
-// Receives each finished tile in order: its mean radiance and (with settings.aov) AOVs, for
-// pixels first_pixel, first_pixel + 1, ... (row-major from the top; a tile need not end on a
-// row). With a sink, RenderResult holds no image: memory grows with the tile, not the frame.
+// Receives the finished image in order: mean radiance and (with settings.aov) AOVs for pixels
+// first_pixel, first_pixel + 1, ... of the region (row-major from its top), one band of whole
+// rows at a time. With a sink, RenderResult holds no image: memory grows with a band (at most
+// kSinkBandPixels, or settings.max_tile_pixels when set), not with the frame.
 using TileSink = std::function<void(std::size_t first_pixel, std::span<const glm::vec3> radiance,
                                     std::span<const gpu::AovItem> aov)>;
+inline constexpr std::size_t kSinkBandPixels = std::size_t(1) << 20;
 
-// progress(fraction done) is called after each tile and sample chunk; may be empty.
-// The backend must already hold job.prepared (Backend::load_scene).
+struct FrameCallbacks {
+  std::function<void(double)> progress;  // fraction done, as tiles and sample chunks finish
+  // After the devices started a frame (once per band of a region too big for one film): the
+  // graphs they run are scheduler.graph(i) (--print-graph).
+  std::function<void(const TileScheduler&)> started;
+  TileSink sink;  // empty: the image is returned in RenderResult
+};
+
+// Renders settings.region (default: the whole image) over every device of the scheduler at
+// once. The devices must already hold job.prepared (Backend::load_scene). A device that fails
+// mid-frame is reported in stats.warnings; throws Error when every one fails.
+RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const FrameCallbacks& callbacks = {});
+// One device.
 RenderResult render_frame(const RenderJob& job, Backend& backend,
                           const std::function<void(double)>& progress = {}, const TileSink& sink = {});
 
-// The same graph the renderer runs, for --print-graph and the profiler.
-RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels);
+// The graph a device runs for tiles of at most tile_pixels and a film of film_pixels (0: the
+// tile's size), for the scheduler and tests.
+RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels, std::size_t film_pixels = 0);
 gpu::FrameParams frame_params(const RenderJob& job);
+// The region a job renders: settings.region, or the whole image when it is empty.
+PixelRect frame_region(const RenderSettings& s);
+// Per-device and summed statistics of scheduler runs (several when a region is cut in bands).
+FrameStats frame_stats(const std::vector<RenderRun>& runs, std::size_t region_pixels);
 
 }  // namespace raio

@@ -257,7 +257,6 @@ std::size_t count_double_hits(const RenderJob& job) {
   gpu::FrameParams fp = frame_params(job);
   fp.spp = 1;
   fp.sample_index = 0;
-  fp.tile_offset = 0;
   const std::size_t pixels = std::size_t(fp.width) * fp.height;
   std::size_t doubles = 0;
   const bool mt = job.settings.method == IntersectMethod::mt_epsilon;

@@ -16,6 +16,10 @@ vec3 raio_cross(vec3 x, vec3 y) {
   return vec3(x.y * y.z - y.y * x.z, x.z * y.x - y.z * x.x, x.x * y.y - y.x * x.y);
 }
 #define cross(a, b) raio_cross(a, b)
+// GLM's reflect, operation for operation: the built-in is an extended instruction that
+// NoContraction cannot mark, and lavapipe lowers it to a fused multiply-add.
+vec3 raio_reflect(vec3 i, vec3 n) { return i - n * dot(n, i) * 2.0; }
+#define reflect(i, n) raio_reflect(i, n)
 #define inversesqrt(x) (1.0 / sqrt(x))
 #define normalize(v) ((v) * (1.0 / sqrt(dot((v), (v)))))
 
@@ -27,11 +31,18 @@ layout(local_size_x = RAIO_WORKGROUP_SIZE) in;
 layout(constant_id = RAIO_SPEC_FLAGS) const uint SPEC_FLAGS = 0u;
 layout(constant_id = RAIO_SPEC_LIGHT_COUNT) const uint SPEC_LIGHT_COUNT = 0u;
 layout(constant_id = RAIO_SPEC_HAS_OUTPUT_QUEUE) const bool SPEC_HAS_OUTPUT_QUEUE = false;
+// The device profile (engine/vulkan/device_profile.h): reads through texel views or storage
+// buffers, and how many workgroup ranges a dispatch is dealt into.
+layout(constant_id = RAIO_SPEC_TEXEL_READS) const bool SPEC_TEXEL_READS = true;
+layout(constant_id = RAIO_SPEC_DISPATCH_RANGES) const uint SPEC_DISPATCH_RANGES = 1u;
 
-// Read-only scene data: texel fetches (see shared/bindings.h for why not storage buffers).
-layout(set = 0, binding = RAIO_BIND_TRIANGLES) uniform usamplerBuffer triangle_texels;
-layout(set = 0, binding = RAIO_BIND_NODES) uniform usamplerBuffer node_texels;
-layout(set = 0, binding = RAIO_BIND_MATERIALS) uniform usamplerBuffer material_texels;
+// Scene data, as 16-byte words: storage buffers, and the same buffers as texel views.
+layout(set = 0, binding = RAIO_BIND_TRIANGLES) readonly buffer TriangleWords { uvec4 triangle_words[]; };
+layout(set = 0, binding = RAIO_BIND_NODES) readonly buffer NodeWords { uvec4 node_words[]; };
+layout(set = 0, binding = RAIO_BIND_MATERIALS) readonly buffer MaterialWords { uvec4 material_words[]; };
+layout(set = 0, binding = RAIO_BIND_TRIANGLES_TEXELS) uniform usamplerBuffer triangle_texels;
+layout(set = 0, binding = RAIO_BIND_NODES_TEXELS) uniform usamplerBuffer node_texels;
+layout(set = 0, binding = RAIO_BIND_MATERIALS_TEXELS) uniform usamplerBuffer material_texels;
 layout(scalar, set = 0, binding = RAIO_BIND_NORMALS) readonly buffer Norms { TriangleNormals normals[]; };
 layout(scalar, set = 0, binding = RAIO_BIND_LIGHTS) uniform Lights { Light lights[RAIO_MAX_LIGHTS]; SkyParams sky; };
 // Shading-input scenes (textures, vertex colours): see shared/bindings.h.
@@ -43,20 +54,39 @@ layout(set = 0, binding = RAIO_BIND_COLORS) uniform usamplerBuffer color_texels;
 layout(set = 0, binding = RAIO_BIND_TANGENTS) uniform usamplerBuffer tangent_texels;
 layout(scalar, set = 0, binding = RAIO_BIND_CAMERA) uniform CameraBlock { Camera camera; };
 
-// Wavefront buffers: written through storage bindings as whole 16-byte words (one store loop
-// per word on lavapipe instead of one per member), read by later passes through texel views.
-layout(set = 0, binding = RAIO_BIND_FILM) writeonly buffer Film { vec4 film[]; };
+// Wavefront buffers: written through storage bindings as whole 16-byte words (a device that
+// runs a store as a loop over its SIMD lanes does one loop per word instead of one per
+// member), read by later passes through the texel views or the same storage bindings.
+layout(set = 0, binding = RAIO_BIND_FILM) buffer Film { vec4 film[]; };
 layout(set = 0, binding = RAIO_BIND_AOV) writeonly buffer Aov { uvec4 aov_words[]; };
-layout(set = 0, binding = RAIO_BIND_RAYS_IN) writeonly buffer RaysIn { uvec4 rays_in_words[]; };
+layout(set = 0, binding = RAIO_BIND_RAYS_IN) buffer RaysIn { uvec4 rays_in_words[]; };
 layout(set = 0, binding = RAIO_BIND_RAYS_OUT) writeonly buffer RaysOut { uvec4 rays_out_words[]; };
-layout(set = 0, binding = RAIO_BIND_HITS) writeonly buffer Hits { uvec4 hit_words[]; };
-layout(set = 0, binding = RAIO_BIND_SHADOWS) writeonly buffer Shadows { uvec4 shadow_words[]; };
+layout(set = 0, binding = RAIO_BIND_HITS) buffer Hits { uvec4 hit_words[]; };
+layout(set = 0, binding = RAIO_BIND_SHADOWS) buffer Shadows { uvec4 shadow_words[]; };
 layout(set = 0, binding = RAIO_BIND_COUNTERS) buffer Counters { uint counters[]; };
 layout(scalar, set = 0, binding = RAIO_BIND_DISPATCH) buffer Dispatch { uvec3 dispatch_args[]; };
 layout(set = 0, binding = RAIO_BIND_FILM_TEXELS) uniform usamplerBuffer film_texels;
 layout(set = 0, binding = RAIO_BIND_RAYS_IN_TEXELS) uniform usamplerBuffer ray_texels;
 layout(set = 0, binding = RAIO_BIND_HITS_TEXELS) uniform usamplerBuffer hit_texels;
 layout(set = 0, binding = RAIO_BIND_SHADOWS_TEXELS) uniform usamplerBuffer shadow_texels;
+
+// One 16-byte word of a buffer a pass reads, by the profile's path. The condition is a
+// specialization constant: the other path is compiled away.
+#define RAIO_WORD_READER(fn, texels, words)       \
+  uvec4 fn(uint i) {                              \
+    if (SPEC_TEXEL_READS) return texelFetch(texels, int(i)); \
+    return words[i];                              \
+  }
+RAIO_WORD_READER(triangle_word, triangle_texels, triangle_words)
+RAIO_WORD_READER(node_word, node_texels, node_words)
+RAIO_WORD_READER(material_word, material_texels, material_words)
+RAIO_WORD_READER(ray_word, ray_texels, rays_in_words)
+RAIO_WORD_READER(hit_word, hit_texels, hit_words)
+RAIO_WORD_READER(shadow_word, shadow_texels, shadow_words)
+uvec4 film_word(uint i) {
+  if (SPEC_TEXEL_READS) return texelFetch(film_texels, int(i));
+  return floatBitsToUint(film[i]);
+}
 
 layout(scalar, push_constant) uniform Push {
   FrameParams push_fp;
@@ -81,12 +111,13 @@ void load_uniforms() {
 // Three 16-byte words as vec3 + 32-bit field pairs: the shape of RayItem, ShadowItem and
 // Triangle (layout.h pins their offsets).
 #define RAIO_WORD_XYZ(w) uintBitsToFloat((w).xyz)
+// The shading-input buffers have texel views only, on every profile.
 #define RAIO_FETCH(tex, i) texelFetch(tex, int(i))
 
 Triangle raio_triangle(uint i) {
-  uvec4 a = RAIO_FETCH(triangle_texels, 3u * i);
-  uvec4 b = RAIO_FETCH(triangle_texels, 3u * i + 1u);
-  uvec4 c = RAIO_FETCH(triangle_texels, 3u * i + 2u);
+  uvec4 a = triangle_word(3u * i);
+  uvec4 b = triangle_word(3u * i + 1u);
+  uvec4 c = triangle_word(3u * i + 2u);
   Triangle t;
   t.v0 = RAIO_WORD_XYZ(a);
   t.id = a.w;
@@ -98,8 +129,8 @@ Triangle raio_triangle(uint i) {
 }
 
 BvhNode raio_node(uint i) {
-  uvec4 a = RAIO_FETCH(node_texels, 2u * i);
-  uvec4 b = RAIO_FETCH(node_texels, 2u * i + 1u);
+  uvec4 a = node_word(2u * i);
+  uvec4 b = node_word(2u * i + 1u);
   BvhNode n;
   n.bmin = RAIO_WORD_XYZ(a);
   n.child_or_first = a.w;
@@ -109,10 +140,10 @@ BvhNode raio_node(uint i) {
 }
 
 Material raio_material(uint i) {
-  vec4 a = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i));
-  vec4 b = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i + 1u));
-  vec4 c = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i + 2u));
-  vec4 d = uintBitsToFloat(RAIO_FETCH(material_texels, 4u * i + 3u));
+  vec4 a = uintBitsToFloat(material_word(4u * i));
+  vec4 b = uintBitsToFloat(material_word(4u * i + 1u));
+  vec4 c = uintBitsToFloat(material_word(4u * i + 2u));
+  vec4 d = uintBitsToFloat(material_word(4u * i + 3u));
   Material m;
   m.diffuse = a.xyz;
   m.shininess = a.w;
@@ -206,9 +237,9 @@ TriangleTangents raio_tangents(uint i) {
 #define RAIO_SKY u_sky
 
 RayItem ray_in(uint i) {
-  uvec4 a = RAIO_FETCH(ray_texels, 3u * i);
-  uvec4 b = RAIO_FETCH(ray_texels, 3u * i + 1u);
-  uvec4 c = RAIO_FETCH(ray_texels, 3u * i + 2u);
+  uvec4 a = ray_word(3u * i);
+  uvec4 b = ray_word(3u * i + 1u);
+  uvec4 c = ray_word(3u * i + 2u);
   RayItem r;
   r.origin = RAIO_WORD_XYZ(a);
   r.tmax = uintBitsToFloat(a.w);
@@ -220,10 +251,10 @@ RayItem ray_in(uint i) {
 }
 
 // Only the field occlude needs.
-uint ray_in_pixel(uint i) { return RAIO_FETCH(ray_texels, 3u * i + 1u).w; }
+uint ray_in_pixel(uint i) { return ray_word(3u * i + 1u).w; }
 
 HitItem hit_in(uint i) {
-  uvec4 a = RAIO_FETCH(hit_texels, i);
+  uvec4 a = hit_word(i);
   HitItem h;
   h.t = uintBitsToFloat(a.x);
   h.u = uintBitsToFloat(a.y);
@@ -233,9 +264,9 @@ HitItem hit_in(uint i) {
 }
 
 ShadowItem shadow_in(uint i) {
-  uvec4 a = RAIO_FETCH(shadow_texels, 3u * i);
-  uvec4 b = RAIO_FETCH(shadow_texels, 3u * i + 1u);
-  uvec4 c = RAIO_FETCH(shadow_texels, 3u * i + 2u);
+  uvec4 a = shadow_word(3u * i);
+  uvec4 b = shadow_word(3u * i + 1u);
+  uvec4 c = shadow_word(3u * i + 2u);
   ShadowItem s;
   s.origin = RAIO_WORD_XYZ(a);
   s.tmax = uintBitsToFloat(a.w);
@@ -246,7 +277,7 @@ ShadowItem shadow_in(uint i) {
   return s;
 }
 
-vec4 film_in(uint i) { return uintBitsToFloat(RAIO_FETCH(film_texels, i)); }
+vec4 film_in(uint i) { return uintBitsToFloat(film_word(i)); }
 
 uvec4 word_of(vec3 v, float w) { return uvec4(floatBitsToUint(v), floatBitsToUint(w)); }
 uvec4 word_of(vec3 v, uint w) { return uvec4(floatBitsToUint(v), w); }
@@ -270,8 +301,8 @@ void store_camera_ray(uint i, RayItem r) {
 
 // ray_in for a queue that may be bounce 0's (camera rays, see store_camera_ray).
 RayItem ray_in_bounce(uint i, uint bounce) {
-  uvec4 a = RAIO_FETCH(ray_texels, 3u * i);
-  uvec4 b = RAIO_FETCH(ray_texels, 3u * i + 1u);
+  uvec4 a = ray_word(3u * i);
+  uvec4 b = ray_word(3u * i + 1u);
   RayItem r;
   r.origin = RAIO_WORD_XYZ(a);
   r.tmax = uintBitsToFloat(a.w);
@@ -280,7 +311,7 @@ RayItem ray_in_bounce(uint i, uint bounce) {
   r.throughput = vec3(1.0);
   r.depth = 0u;
   if (bounce != 0u) {
-    uvec4 c = RAIO_FETCH(ray_texels, 3u * i + 2u);
+    uvec4 c = ray_word(3u * i + 2u);
     r.throughput = RAIO_WORD_XYZ(c);
     r.depth = c.w;
   }

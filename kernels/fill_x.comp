@@ -9,6 +9,7 @@ void main() {
   FrameParams f = frame_params();
   uint i = gl_GlobalInvocationID.x;
   if (i >= f.tile_pixels) return;
-  vec4 px = film_in(i);
-  film[i] = vec4(px.rgb + fill_color(f, i, true), px.w);
+  uvec3 p = tile_pixel(f, i);
+  vec4 px = film_in(p.z);
+  film[p.z] = vec4(px.rgb + fill_color(f, p.x, p.y, true), px.w);
 }

@@ -15,7 +15,7 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   uint tested = 0u;
   if (i < queue_count(f)) {
-    uint local = ray_in_pixel(i) - f.tile_offset;
+    uint local = ray_in_pixel(i);  // the film index
     vec4 px = film_in(local);
     bool lit = false;
     for (uint l = 0u; l < SPEC_LIGHT_COUNT; ++l) {

@@ -4,9 +4,10 @@
 #include "bindings.glsl"
 #include "shared/stages.h"
 
-// Slot row pair s -> row pair of the tile. lavapipe hands each of its T threads one contiguous
-// T-th of a dispatch's workgroups; in row order a thread would get one band of the tile (the
-// sky, say) and another the costly band, and the first to finish would idle. So the first
+// Slot row pair s -> row pair of the tile. Where the device profile says a dispatch is split
+// into T contiguous ranges of workgroups, one per thread (lavapipe; SPEC_DISPATCH_RANGES = T),
+// in row order a thread would get one band of the tile (the sky, say) and another the costly
+// band, and the first to finish would idle. So the first
 // T * (R / T) row pairs (R / T is PassParams.range_row_pairs) are dealt round-robin: the
 // k-th T-th of the slots holds rows k, k + T, k + 2T, ..., every band of the tile. A
 // bijection of [0, R): the R % T last rows stay. The passes after raygen consume the queue in
@@ -16,23 +17,23 @@ uint deal_rows(uint s, uint per, uint ranges) {
   return (s < per * ranges) ? kj.y * ranges + kj.x : s;
 }
 
-// Queue slot -> tile pixel. lavapipe runs 8 consecutive slots as one SIMD group and a
+// Queue slot -> tile-local index. lavapipe runs 8 consecutive slots as one SIMD group and a
 // traversal step costs what its slowest lane needs, so the 8 rays of a group should be
 // neighbours: slots go to 4x2 pixel blocks when the tile is whole pairs of rows of a width
 // divisible by 4, else in pixel order. Only the order changes: every pixel still gets its
 // one ray, with the values raygen_item gives it, and its film and AOV entries are addressed
-// by the ray's pixel.
+// by the ray's film index.
 uint block_order(FrameParams f, uint i) {
-  uint pair = 2u * f.width;
+  uint tw = f.tile_width != 0u ? f.tile_width : f.width;
+  uint pair = 2u * tw;
   // exact_divmod rather than / and %: lavapipe scalarizes an integer division into eight.
-  if (f.width % 4u != 0u || exact_divmod(f.tile_offset, pair).y != 0u || exact_divmod(f.tile_pixels, pair).y != 0u)
-    return i;
+  if (tw % 4u != 0u || exact_divmod(f.tile_pixels, pair).y != 0u) return i;
   uvec2 rp = exact_divmod(i, pair);
-  uint row_pair = deal_rows(rp.x, u_pass.range_row_pairs, u_pass.dispatch_ranges);
+  uint row_pair = deal_rows(rp.x, u_pass.range_row_pairs, SPEC_DISPATCH_RANGES);
   uint in_pair = rp.y;
   uint block = in_pair >> 3u;
   uint k = in_pair & 7u;
-  return (2u * row_pair + (k >> 2u)) * f.width + 4u * block + (k & 3u);
+  return (2u * row_pair + (k >> 2u)) * tw + 4u * block + (k & 3u);
 }
 
 void main() {

@@ -13,7 +13,7 @@ void main() {
   if (i >= queue_count(f)) return;
   RayItem r = ray_in_bounce(i, u_pass.bounce);
   HitItem h = hit_in(i);
-  uint local = r.pixel - f.tile_offset;
+  uint local = r.pixel;  // the film index
   bool want_aov = (f.flags & RAIO_FLAG_WRITE_AOV) != 0u && u_pass.writes_aov != 0u && f.sample_index == 0u &&
                   ray_bounce(r) == 0u;
   if (h.prim == RAIO_NO_HIT) {

@@ -10,7 +10,7 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= queue_count(f)) return;
   RayItem r = ray_in_bounce(i, u_pass.bounce);
-  uint local = r.pixel - f.tile_offset;
+  uint local = r.pixel;  // the film index
   vec4 px = film_in(local);
   film[local] = vec4(px.rgb + direction_color(r), px.w);
 }

@@ -210,8 +210,8 @@ TEST(CpuShade, NormalsSpotRangeDirectional) {
 }
 
 // raygen on lanes against raygen_item: pinhole and orthographic cameras, 1 and 4 spp (jitter),
-// image widths below and not a multiple of the lane count (rows wrap inside a lane group), tile
-// offsets and batch starts anywhere.
+// image widths below and not a multiple of the lane count (rows wrap inside a lane group), the
+// whole image or a rectangular tile into a wider film, batch starts anywhere.
 TEST(CpuShade, RaygenLanes) {
   std::vector<int> forms;
   if (cpu::cpu_has_avx2()) forms.push_back(8);
@@ -225,6 +225,7 @@ TEST(CpuShade, RaygenLanes) {
         desc.ymag = 1.5f;
       }
       gpu::Camera cam = make_camera(desc, w, 23);
+      for (bool rect : {false, true})
       for (std::uint32_t spp : {1u, 4u})
         for (std::uint32_t sample = 0; sample < spp; ++sample) {
           gpu::FrameParams fp{};
@@ -233,8 +234,17 @@ TEST(CpuShade, RaygenLanes) {
           fp.spp = spp;
           fp.sample_index = sample;
           fp.seed = 7;
-          fp.tile_offset = 3 * w + 2;
-          const std::size_t n = std::size_t(w) * 23 - fp.tile_offset;
+          if (rect) {  // a tile inside the image, into a film wider than the tile
+            fp.tile_x = 2;
+            fp.tile_y = 3;
+            fp.tile_width = w - 3;
+            fp.tile_pixels = fp.tile_width * 19;
+            fp.film_base = 7;
+            fp.film_stride = w + 4;
+          } else {  // the whole image as one tile
+            fp.tile_pixels = w * 23;
+          }
+          const std::size_t n = fp.tile_pixels;
           std::vector<gpu::RayItem> ref(n), got(n);
           cpu::raygen_batch(fp, cam, 0, n, ref.data(), 1);
           for (int lanes : forms)
@@ -244,7 +254,7 @@ TEST(CpuShade, RaygenLanes) {
               std::size_t differ = 0;
               for (std::size_t i = first; i < n; ++i)
                 differ += std::memcmp(&got[i], &ref[i], sizeof(gpu::RayItem)) != 0;
-              EXPECT_EQ(differ, 0u) << "width " << w << (ortho ? " ortho" : "") << ", spp " << spp << ", sample "
+              EXPECT_EQ(differ, 0u) << "width " << w << (ortho ? " ortho" : "") << (rect ? " tile" : "") << ", spp " << spp << ", sample "
                                     << sample << ", lanes " << lanes << ", first " << first;
             }
         }

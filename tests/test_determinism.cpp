@@ -46,7 +46,15 @@ TEST(Determinism, SameImageForAnyTileSize) {
   RenderResult whole = test::render_with(s, *cpu, rs);
   rs.max_tile_pixels = 777;  // not a divisor of anything: ragged last tile
   RenderResult tiled = test::render_with(s, *cpu, rs);
-  EXPECT_EQ(tiled.stats.tiles, (80u * 50u + 776u) / 777u);
+  // Tiles of at most 777 pixels that cover the 4000 pixels once.
+  ASSERT_EQ(tiled.stats.devices.size(), 1u);
+  std::size_t covered = 0;
+  for (const TileRecord& t : tiled.stats.devices[0].log) {
+    EXPECT_LE(t.tile.pixels(), 777u);
+    covered += t.tile.pixels();
+  }
+  EXPECT_EQ(covered, 80u * 50u);
+  EXPECT_GE(tiled.stats.tiles, (80u * 50u + 776u) / 777u);
   EXPECT_TRUE(same_bits(whole.image, tiled.image));
 }
 

@@ -36,7 +36,7 @@ json ortho_camera(GltfWriter& w, double half, glm::vec3 at = {0, 0, 5}) {
 template <class Fn>
 void on_both(const Scene& scene, const RenderSettings& s, Fn fn) {
   auto cpu = cpu::make_cpu_backend(0);
-  auto vkb = vk::make_vulkan_backend({"", true});
+  auto vkb = vk::make_vulkan_backend(vk::vulkan_options("", true));
   for (Backend* b : {static_cast<Backend*>(cpu.get()), static_cast<Backend*>(vkb.get())}) {
     SCOPED_TRACE(b->name());
     fn(test::render_with(scene, *b, s), b->name());

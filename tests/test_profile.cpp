@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -32,7 +33,8 @@ int lines(const std::string& s) {
 }
 
 // Vulkan is required where the build has it: lavapipe is installed on every machine we test on.
-const char* kBackends = "cpu,vulkan";
+// Two configurations, each device on its own ("cpu,vulkan" would be one, both at once).
+const char* kBackends = "cpu vulkan";
 
 std::vector<std::string> stage_names(const json& config) {
   std::vector<std::string> out;
@@ -116,18 +118,59 @@ TEST(Profile, EveryStageOfEveryBackend) {
   std::ifstream cf(c);
   std::string all((std::istreambuf_iterator<char>(cf)), {});
   EXPECT_EQ(lines(all), 1 + 3 * 5);
-  // Trace: one named track per configuration; per run one frame slice and 4 pass slices.
+  // Trace: per configuration a track of frames and one per device; per run one frame slice; per
+  // tile a tile slice on its device's track with one slice per pass of the graph inside it.
   const json tr = read_json(t);
-  int names = 0, slices = 0;
+  int names = 0;
+  std::map<std::string, int> by_cat;
   for (const auto& e : tr["traceEvents"]) {
     if (e["ph"] == "M" && e["name"] == "thread_name") ++names;
     if (e["ph"] == "X") {
-      ++slices;
+      by_cat[e["cat"]]++;
       EXPECT_GE(e["dur"].get<double>(), 0.0);
     }
   }
-  EXPECT_EQ(names, 3);
-  EXPECT_EQ(slices, 3 * 3 * 5);
+  EXPECT_EQ(names, 3 + 3);
+  EXPECT_EQ(by_cat["frame"], 3 * 3);
+  int tiles = 0;
+  for (const auto& [label, cfg] : by) {
+    ASSERT_EQ(cfg["devices"].size(), 1u) << label;
+    EXPECT_DOUBLE_EQ(cfg["devices"][0]["share_median"].get<double>(), 1.0) << label;
+    tiles += 3 * cfg["devices"][0]["tiles"].get<int>();
+  }
+  EXPECT_EQ(by_cat["tile"], tiles);
+  // F9's graph: raygen, the bookkeeping pass, intersect, shade, occlude.
+  EXPECT_EQ(by_cat["raygen"] + by_cat[""] + by_cat["intersect"] + by_cat["shade"] + by_cat["occlude"], 5 * tiles);
+}
+
+// `--backend cpu,vulkan` is one configuration: each frame over both devices at once, with the
+// same rays as either device alone, every pixel once (the shares add up to the frame).
+TEST(Profile, DeviceListIsOneConfiguration) {
+  auto dir = raio::test::temp_dir("profile-hybrid");
+  const fs::path j = dir / "h.json", t = dir / "h.trace.json";
+  auto r = run_raio("profile paper:f9 --backend cpu cpu,vulkan --threads 1 --runs 3 --warmup 1 --width 64 --height 48 "
+                    "--json " + j.string() + " --trace " + t.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json p = read_json(j);
+  ASSERT_EQ(p["configs"].size(), 2u);
+  const json& single = p["configs"][0];
+  const json& both = p["configs"][1];
+  EXPECT_EQ(both["label"], "cpu-1t+vulkan");
+  EXPECT_EQ(both["backend"], "cpu+vulkan");
+  EXPECT_EQ(both["frame"]["rays"], single["frame"]["rays"]);
+  ASSERT_EQ(both["devices"].size(), 2u);
+  EXPECT_EQ(both["devices"][0]["name"], "cpu");
+  EXPECT_EQ(both["devices"][1]["name"].get<std::string>().rfind("vulkan:", 0), 0u);
+  double shares = 0.0;
+  for (const auto& d : both["devices"]) shares += d["share_median"].get<double>();
+  EXPECT_NEAR(shares, 1.0, 0.05);  // medians of each share, so near rather than exact
+  // A track per device of the hybrid configuration.
+  const json tr = read_json(t);
+  std::set<std::string> tracks;
+  for (const auto& e : tr["traceEvents"])
+    if (e["ph"] == "M" && e["name"] == "thread_name") tracks.insert(e["args"]["name"]);
+  EXPECT_TRUE(tracks.count("cpu-1t+vulkan: cpu")) << tr.dump();
+  EXPECT_TRUE(tracks.count("cpu-1t+vulkan: " + both["devices"][1]["name"].get<std::string>()));
 }
 
 TEST(Profile, PaperSuiteCoversF5ToF9OnBothBackends) {

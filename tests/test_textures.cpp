@@ -112,7 +112,7 @@ RenderSettings square(std::uint32_t n) {
 void expect_albedo(const Scene& scene, const RenderSettings& s,
                    const std::function<glm::dvec3(std::uint32_t, std::uint32_t)>& expected, double tol) {
   auto cpu = cpu::make_cpu_backend(0);
-  auto vkb = vk::make_vulkan_backend({"", true});
+  auto vkb = vk::make_vulkan_backend(vk::vulkan_options("", true));
   for (Backend* b : {static_cast<Backend*>(cpu.get()), static_cast<Backend*>(vkb.get())}) {
     SCOPED_TRACE(b->name());
     const RenderResult r = test::render_with(scene, *b, s);
@@ -220,7 +220,7 @@ TEST(Textures, TextureTransformOffsetRotationScale) {
   // NEAREST: a pixel whose transformed uv falls within 1e-4 texel of a texel edge could go
   // either way under float rounding; those are left out.
   auto cpu = cpu::make_cpu_backend(0);
-  auto vkb = vk::make_vulkan_backend({"", true});
+  auto vkb = vk::make_vulkan_backend(vk::vulkan_options("", true));
   const RenderSettings s = square(40);
   for (Backend* b : {static_cast<Backend*>(cpu.get()), static_cast<Backend*>(vkb.get())}) {
     const RenderResult r = test::render_with(scene, *b, s);

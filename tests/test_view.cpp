@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -86,6 +87,41 @@ void screenshot_matches_render(const std::string& backend) {
 TEST(View, ScreenshotMatchesRenderCpu) { screenshot_matches_render("cpu"); }
 
 TEST(View, ScreenshotMatchesRenderVulkan) { screenshot_matches_render("vulkan"); }
+
+// Both devices at once through the renderer's scheduler: after N frames the preview's image is
+// `raio render --spp N` bit for bit (EXR floats compared exactly), each device's share is
+// reported, and the Vulkan device renders on the presenter's context (one device, one queue).
+TEST(View, HybridPreviewIsTheRenderBitForBit) {
+  const fs::path dir = raio::test::temp_dir("view-hybrid");
+  const fs::path shot = dir / "view.exr", want = dir / "render.exr";
+  const std::string size = "--width 128 --height 96";
+  Cmd v = view_in_xvfb("paper:f9 --backend cpu,vulkan --threads 1 " + size + " --frames 5 --screenshot " +
+                       shot.string() + " --validation");
+  ASSERT_EQ(v.exit_code, 0) << v.out;
+  std::printf("%s", v.out.c_str());
+  EXPECT_NE(v.out.find("paper:f9 on cpu+vulkan:0"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("last sample's shares: cpu "), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("presenting and rendering on one Vulkan device"), std::string::npos) << v.out;
+  const auto r = raio::test::run_raio("render paper:f9 --backend cpu " + size + " --spp 5 -q -o " + want.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  int wa = 0, ha = 0, wb = 0, hb = 0;
+  const std::vector<float> a = raio::read_image_rgb(shot, wa, ha), b = raio::read_image_rgb(want, wb, hb);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), [](float x, float y) { return std::memcmp(&x, &y, 4) == 0; }));
+}
+
+// Tab cycles cpu -> vulkan -> cpu,vulkan -> cpu.
+TEST(View, TabCyclesCpuVulkanBoth) {
+  const fs::path dir = raio::test::temp_dir("view-tab");
+  const fs::path shot = dir / "view.png";
+  for (const auto& [keys, devices] : std::vector<std::pair<std::string, std::string>>{
+           {"0:TAB", "vulkan:0"}, {"0:TAB,0:TAB", "cpu+vulkan:0"}, {"0:TAB,0:TAB,1:TAB", "cpu ("}}) {
+    Cmd v = view_in_xvfb("paper:f8 --backend cpu --width 64 --height 48 --frames 2 --keys " + keys + " --screenshot " +
+                         shot.string());
+    ASSERT_EQ(v.exit_code, 0) << v.out;
+    EXPECT_NE(v.out.find("paper:f8 on " + devices), std::string::npos) << keys << "\n" << v.out;
+  }
+}
 
 // Keys act live: Tab switches cpu -> vulkan, F8 loads paper:f8, '-' takes one bounce off;
 // pressed before the first sample, the result must be `raio render paper:f8 --depth 3`.

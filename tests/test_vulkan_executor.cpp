@@ -13,6 +13,7 @@
 #include "engine/frame_plan.h"
 #include "engine/vulkan/context.h"
 #include "engine/vulkan/vulkan_backend.h"
+#include "shared/bindings.h"
 #include "shared/stages.h"
 
 namespace raio {
@@ -97,7 +98,7 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
     std::vector<RayItem> rays;
     for (std::uint32_t i = 0; i < fp.tile_pixels; ++i) rays.push_back(raygen_item(fp, cam, i));
     if (o.kind == FrameKind::ray_direction) {
-      for (const auto& r : rays) film[r.pixel - fp.tile_offset] += glm::vec4(direction_color(r), 0.0f);
+      for (const auto& r : rays) film[r.pixel] += glm::vec4(direction_color(r), 0.0f);
       continue;
     }
     for (std::uint32_t b = 0; b <= o.bounces; ++b) {
@@ -106,7 +107,7 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
       std::vector<ShadowItem> shadows(rays.size() * fp.light_count);
       for (std::size_t i = 0; i < rays.size(); ++i) {
         const RayItem& r = rays[i];
-        const std::size_t px = r.pixel - fp.tile_offset;
+        const std::size_t px = r.pixel;  // the film index
         const HitItem h = trace_closest(scene, fp, r.origin, r.dir, r.tmax);
         const bool want_aov = aov && b == 0 && fp.sample_index == 0;
         if (h.prim == RAIO_NO_HIT) {
@@ -126,7 +127,7 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
           if (sh.tmax <= 0.0f) continue;
           ++items.shadows[b];
           if (!trace_any(scene, fp, sh.origin, sh.dir, sh.tmax))
-            film[rays[i].pixel - fp.tile_offset] += glm::vec4(sh.radiance, 0.0f);
+            film[rays[i].pixel] += glm::vec4(sh.radiance, 0.0f);
         }
       rays = std::move(next);
     }
@@ -135,17 +136,27 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
 
 std::unique_ptr<Backend> make_backend() {
   // No try/catch: a missing device must fail the test, not skip it.
-  auto b = vk::make_vulkan_backend({"", true});
+  auto b = vk::make_vulkan_backend(vk::vulkan_options("", true));
   std::printf("ran on %s\n", b->device().c_str());
   return b;
 }
 
 struct Frame {
-  std::uint32_t w = 40, h = 30, spp = 1, tiles = 2;
+  std::uint32_t w = 40, h = 30, spp = 1;
+  std::uint32_t nx = 2, ny = 1;  // a grid of tiles, the last column and row ragged
   FrameKind kind = FrameKind::render;
   std::uint32_t bounces = 2;
   bool aov = true;
 };
+
+std::vector<PixelRect> grid(std::uint32_t w, std::uint32_t h, std::uint32_t nx, std::uint32_t ny) {
+  std::vector<PixelRect> out;
+  const std::uint32_t tw = w / nx, th = h / ny;
+  for (std::uint32_t j = 0; j < ny; ++j)
+    for (std::uint32_t i = 0; i < nx; ++i)
+      out.push_back({i * tw, j * th, i + 1 == nx ? w - i * tw : tw, j + 1 == ny ? h - j * th : th});
+  return out;
+}
 
 void check_frame(const Frame& f) {
   const std::size_t before = vk::validation_message_count();
@@ -153,10 +164,13 @@ void check_frame(const Frame& f) {
   PreparedScene ps = test_scene();
   backend->load_scene(ps);
   const std::uint32_t pixels = f.w * f.h;
-  const std::uint32_t tile = (pixels + f.tiles - 1) / f.tiles;
+  const std::vector<PixelRect> tiles = grid(f.w, f.h, f.nx, f.ny);
+  std::size_t largest = 0;
+  for (const auto& t : tiles) largest = std::max(largest, t.pixels());
   FramePlanOptions o;
   o.kind = f.kind;
-  o.tile_pixels = tile;
+  o.tile_pixels = largest;
+  o.film_pixels = pixels;
   o.light_count = std::uint32_t(ps.lights.size());
   o.bounces = f.bounces;
   o.aov = f.aov;
@@ -165,42 +179,37 @@ void check_frame(const Frame& f) {
   const RenderGraph rg = build_frame_graph(o);
   const Camera cam = test_camera(f.w, f.h);
 
-  double max_diff = 0.0, sum2 = 0.0;
-  std::size_t aov_mismatch = 0;
+  FrameParams fp{};
+  fp.width = f.w;
+  fp.height = f.h;
+  fp.spp = f.spp;
+  fp.seed = 7;
+  fp.max_depth = f.bounces;
+  fp.light_count = o.light_count;
+  fp.triangle_count = std::uint32_t(ps.triangles.size());
+  fp.flags = f.aov ? RAIO_FLAG_WRITE_AOV : 0u;
+  fp.ambient = {0.05f, 0.05f, 0.06f};
+  HostFilm host;
+  host.reset({0, 0, f.w, f.h}, f.aov);
+  FrameSetup setup;
+  setup.graph = &rg;
+  setup.fp = fp;
+  setup.camera = cam;
+  setup.host = &host;
+  backend->begin_frame(setup);
+
+  std::vector<glm::vec4> film_ref(pixels, glm::vec4(0.0f));
+  std::vector<AovItem> aov_ref(pixels);
   std::uint64_t vk_rays = 0, ref_rays = 0, vk_shadows = 0, ref_shadows = 0;
-  for (std::uint32_t t = 0; t * tile < pixels; ++t) {
-    FrameParams fp{};
-    fp.width = f.w;
-    fp.height = f.h;
-    fp.tile_offset = t * tile;
-    fp.tile_pixels = std::min(tile, pixels - t * tile);
-    fp.spp = f.spp;
-    fp.seed = 7;
-    fp.max_depth = f.bounces;
-    fp.light_count = o.light_count;
-    fp.triangle_count = std::uint32_t(ps.triangles.size());
-    fp.flags = f.aov ? RAIO_FLAG_WRITE_AOV : 0u;
-    fp.ambient = {0.05f, 0.05f, 0.06f};
-    std::vector<glm::vec4> film_vk(fp.tile_pixels, glm::vec4(0.0f)), film_ref = film_vk;
-    std::vector<AovItem> aov_vk(fp.tile_pixels), aov_ref(fp.tile_pixels);
+  for (const PixelRect& t : tiles) {
     std::vector<PassTime> times;
-    // Two calls (sample 0, then the rest) as the renderer makes them.
-    backend->render_tile(rg, fp, 1, cam, {film_vk.data(), f.aov ? aov_vk.data() : nullptr}, times);
-    if (f.spp > 1) {
-      FrameParams rest = fp;
-      rest.sample_index = 1;
-      backend->render_tile(rg, rest, f.spp - 1, cam, {film_vk.data(), nullptr}, times);
-    }
+    // Two calls (sample 0, then the rest), the film staying on the device between them.
+    backend->render_tiles({&t, 1}, 0, 1, times);
+    if (f.spp > 1) backend->render_tiles({&t, 1}, 1, f.spp - 1, times);
+    FrameParams tfp = fp;
+    set_tile(tfp, host.region, t);
     Items items;
-    reference_tile(ps, o, fp, f.spp, cam, film_ref, f.aov ? &aov_ref : nullptr, items);
-    for (std::size_t i = 0; i < film_vk.size(); ++i) {
-      for (int c = 0; c < 4; ++c) {
-        const double d = std::abs(double(film_vk[i][c]) - double(film_ref[i][c]));
-        max_diff = std::max(max_diff, d);
-        sum2 += d * d;
-      }
-      if (f.aov && aov_vk[i].primid != aov_ref[i].primid) ++aov_mismatch;
-    }
+    reference_tile(ps, o, tfp, f.spp, cam, film_ref, f.aov ? &aov_ref : nullptr, items);
     for (const PassTime& pt : times) {
       EXPECT_GE(pt.ms, 0.0) << pt.pass;
       if (pt.stage == "intersect") vk_rays += pt.items;
@@ -208,6 +217,23 @@ void check_frame(const Frame& f) {
     }
     for (auto r : items.rays) ref_rays += r;
     for (auto r : items.shadows) ref_shadows += r;
+  }
+  const Transfers t0 = backend->transfers();
+  backend->resolve(tiles);
+  const Transfers t1 = backend->transfers();
+  // The film crosses once, after every sample: one vec4 (and one AovItem) per pixel.
+  const bool aov = f.aov && rg.graph.buffer_at(RAIO_BIND_AOV) != kNoBuffer;
+  EXPECT_EQ(t1.to_host - t0.to_host, std::uint64_t(pixels) * (sizeof(glm::vec4) + (aov ? sizeof(AovItem) : 0)));
+
+  double max_diff = 0.0, sum2 = 0.0;
+  std::size_t aov_mismatch = 0;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 4; ++c) {
+      const double d = std::abs(double(host.sums[i][c]) - double(film_ref[i][c]));
+      max_diff = std::max(max_diff, d);
+      sum2 += d * d;
+    }
+    if (f.aov && host.aov[i].primid != aov_ref[i].primid) ++aov_mismatch;
   }
   const double rmse = std::sqrt(sum2 / (4.0 * pixels));
   std::printf("film vs sequential C++ oracle: max abs diff %.3g, RMSE %.3g; primid mismatches %zu of %u; "
@@ -232,10 +258,11 @@ void check_frame(const Frame& f) {
 
 TEST(VulkanExecutor, RenderOneSampleTwoTiles) { check_frame({}); }
 
-TEST(VulkanExecutor, RenderThreeSamplesThreeTiles) {
+TEST(VulkanExecutor, RenderThreeSamplesSixTiles) {
   Frame f;
   f.spp = 3;
-  f.tiles = 3;
+  f.nx = 3;
+  f.ny = 2;
   check_frame(f);
 }
 
@@ -261,20 +288,29 @@ TEST(VulkanExecutor, FillGraphs) {
     FramePlanOptions o;
     o.kind = k;
     o.tile_pixels = 300;
+    o.film_pixels = 600;
     const RenderGraph rg = build_frame_graph(o);
     FrameParams fp{};
     fp.width = 20;
     fp.height = 30;
-    fp.tile_offset = 300;
-    fp.tile_pixels = 300;
     fp.spp = 1;
-    std::vector<glm::vec4> film(300, glm::vec4(0.0f));
+    HostFilm host;
+    host.reset({0, 0, 20, 30}, false);
+    FrameSetup setup;
+    setup.graph = &rg;
+    setup.fp = fp;
+    setup.camera = test_camera(20, 30);
+    setup.host = &host;
+    backend->begin_frame(setup);
+    const PixelRect tile{5, 10, 15, 20};  // inside the image, off its corner
     std::vector<PassTime> times;
-    backend->render_tile(rg, fp, 1, test_camera(20, 30), {film.data(), nullptr}, times);
-    for (std::uint32_t i = 0; i < 300; ++i) {
-      const glm::vec3 want = fill_color(fp, i, k == FrameKind::fill_x);
-      ASSERT_EQ(glm::vec3(film[i]), want) << "pixel " << i;  // no arithmetic to round differently
-    }
+    backend->render_tiles({&tile, 1}, 0, 1, times);
+    backend->resolve({&tile, 1});
+    for (std::uint32_t y = 0; y < 30; ++y)
+      for (std::uint32_t x = 0; x < 20; ++x) {
+        const glm::vec3 want = tile.contains({x, y, 1, 1}) ? fill_color(fp, x, y, k == FrameKind::fill_x) : glm::vec3(0.0f);
+        ASSERT_EQ(glm::vec3(host.sums[host.index(x, y)]), want) << x << "," << y;  // no arithmetic to round differently
+      }
     ASSERT_EQ(times.size(), 1u);
     EXPECT_EQ(times[0].items, 300u);
     EXPECT_EQ(vk::validation_message_count() - before, 0u);

@@ -17,7 +17,7 @@
 namespace {
 
 int run(int argc, char** argv) {
-  CLI::App app{"raio-view: interactive progressive preview of a scene (CPU or Vulkan backend)", "raio-view"};
+  CLI::App app{"raio-view: interactive progressive preview of a scene (on the CPU, Vulkan devices, or both)", "raio-view"};
   app.set_version_flag("--version", std::string("raio-view ") + RAIO_VERSION);
   raio::view::ViewOptions o;
   o.backend.backend = "auto";
@@ -32,8 +32,11 @@ int run(int argc, char** argv) {
   app.add_option("--camera", o.settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();
   app.add_option("--seed", o.settings.seed, "Seed of the per-pixel sample sequence")->capture_default_str();
-  app.add_option("--backend", o.backend.backend, "auto, cpu or vulkan (Tab switches)")->capture_default_str();
-  app.add_option("--threads", o.backend.threads, "CPU threads (0: all)")->capture_default_str();
+  app.add_option("--backend", o.backend.backend,
+                 "Devices, as raio render's: cpu, vulkan, vulkan:N, a comma list, all or auto (Tab cycles cpu, vulkan, "
+                 "both)")
+      ->capture_default_str();
+  app.add_option("--threads", o.backend.threads, "The CPU device's threads (0: all)")->capture_default_str();
   app.add_option("--device", o.backend.device, "Vulkan device index or name (renders and presents on it)");
   app.add_flag("--validation", o.backend.validation, "Enable Vulkan validation; fail on any message");
   auto* frames = app.add_option("--frames", o.frames, "Scripted: render and present N frames, then exit");

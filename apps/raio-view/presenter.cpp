@@ -45,34 +45,35 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkIma
 Presenter::Presenter(GLFWwindow* window, const std::string& device_spec, bool validation, std::uint32_t width,
                      std::uint32_t height)
     : window_(window),
-      ctx_(device_spec, validation, window_instance_extensions(), {VK_KHR_SWAPCHAIN_EXTENSION_NAME}),
+      ctx_(std::make_shared<vk::Context>(device_spec, validation, window_instance_extensions(),
+                                        std::vector<const char*>{VK_KHR_SWAPCHAIN_EXTENSION_NAME})),
       width_(width),
       height_(height) {
-  RAIO_VK_CHECK(glfwCreateWindowSurface(ctx_.instance(), window_, nullptr, &surface_));
+  RAIO_VK_CHECK(glfwCreateWindowSurface(ctx_->instance(), window_, nullptr, &surface_));
   VkBool32 can_present = VK_FALSE;
-  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx_.physical(), ctx_.queue_family(), surface_, &can_present));
+  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx_->physical(), ctx_->queue_family(), surface_, &can_present));
   if (!can_present)
-    throw Error("window", ctx_.info().name + ": its compute queue cannot present to this window");
+    throw Error("window", ctx_->info().name + ": its compute queue cannot present to this window");
 
-  slot_.emplace(ctx_, true);  // signalled: the first present waits on it before recording
+  slot_.emplace(*ctx_, true);  // signalled: the first present waits on it before recording
   VkSemaphoreCreateInfo sci{};
   sci.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
-  RAIO_VK_CHECK(vkCreateSemaphore(ctx_.device(), &sci, nullptr, &acquired_));
+  RAIO_VK_CHECK(vkCreateSemaphore(ctx_->device(), &sci, nullptr, &acquired_));
 
   const VkDeviceSize bytes = VkDeviceSize(width_) * height_ * 4;
-  staging_ = vk::Buffer(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::Placement::host);
-  readback_ = vk::Buffer(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::Placement::host);
+  staging_ = vk::Buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::Placement::host);
+  readback_ = vk::Buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::Placement::host);
   create_swapchain();
 }
 
 Presenter::~Presenter() {
-  vkDeviceWaitIdle(ctx_.device());
+  vkDeviceWaitIdle(ctx_->device());
   destroy_swapchain();
-  if (acquired_) vkDestroySemaphore(ctx_.device(), acquired_, nullptr);
+  if (acquired_) vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
   slot_.reset();
   staging_ = {};
   readback_ = {};
-  if (surface_) vkDestroySurfaceKHR(ctx_.instance(), surface_, nullptr);
+  if (surface_) vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
 }
 
 std::string Presenter::format_name() const {
@@ -87,11 +88,11 @@ std::string Presenter::format_name() const {
 
 void Presenter::create_swapchain() {
   VkSurfaceCapabilitiesKHR caps{};
-  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(ctx_.physical(), surface_, &caps));
+  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(ctx_->physical(), surface_, &caps));
   std::uint32_t n = 0;
-  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_.physical(), surface_, &n, nullptr));
+  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_->physical(), surface_, &n, nullptr));
   std::vector<VkSurfaceFormatKHR> formats(n);
-  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_.physical(), surface_, &n, formats.data()));
+  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_->physical(), surface_, &n, formats.data()));
   // The bytes are sRGB-encoded on the host (as in PNG files) and copied raw, so a UNORM image
   // shows them as they are; an SRGB image also does (copies never convert), hence either works.
   bool found = false;
@@ -110,9 +111,9 @@ void Presenter::create_swapchain() {
   if ((caps.supportedUsageFlags & usage) != usage)
     throw Error("swapchain", "the images cannot be copied to and from (no transfer usage)");
 
-  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_.physical(), surface_, &n, nullptr));
+  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_->physical(), surface_, &n, nullptr));
   std::vector<VkPresentModeKHR> modes(n);
-  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_.physical(), surface_, &n, modes.data()));
+  RAIO_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(ctx_->physical(), surface_, &n, modes.data()));
   // Mailbox when offered: the preview renders far below the refresh rate, so never block on it.
   VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR;
   if (std::find(modes.begin(), modes.end(), VK_PRESENT_MODE_MAILBOX_KHR) != modes.end())
@@ -148,21 +149,21 @@ void Presenter::create_swapchain() {
   ci.presentMode = mode;
   ci.clipped = VK_TRUE;
   ci.oldSwapchain = VK_NULL_HANDLE;
-  RAIO_VK_CHECK(vkCreateSwapchainKHR(ctx_.device(), &ci, nullptr, &swapchain_));
-  RAIO_VK_CHECK(vkGetSwapchainImagesKHR(ctx_.device(), swapchain_, &n, nullptr));
+  RAIO_VK_CHECK(vkCreateSwapchainKHR(ctx_->device(), &ci, nullptr, &swapchain_));
+  RAIO_VK_CHECK(vkGetSwapchainImagesKHR(ctx_->device(), swapchain_, &n, nullptr));
   images_.resize(n);
-  RAIO_VK_CHECK(vkGetSwapchainImagesKHR(ctx_.device(), swapchain_, &n, images_.data()));
+  RAIO_VK_CHECK(vkGetSwapchainImagesKHR(ctx_->device(), swapchain_, &n, images_.data()));
   VkSemaphoreCreateInfo sci{};
   sci.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
   rendered_.assign(n, VK_NULL_HANDLE);
-  for (auto& s : rendered_) RAIO_VK_CHECK(vkCreateSemaphore(ctx_.device(), &sci, nullptr, &s));
+  for (auto& s : rendered_) RAIO_VK_CHECK(vkCreateSemaphore(ctx_->device(), &sci, nullptr, &s));
 }
 
 void Presenter::destroy_swapchain() {
-  for (auto s : rendered_) vkDestroySemaphore(ctx_.device(), s, nullptr);
+  for (auto s : rendered_) vkDestroySemaphore(ctx_->device(), s, nullptr);
   rendered_.clear();
   images_.clear();
-  if (swapchain_) vkDestroySwapchainKHR(ctx_.device(), swapchain_, nullptr);
+  if (swapchain_) vkDestroySwapchainKHR(ctx_->device(), swapchain_, nullptr);
   swapchain_ = VK_NULL_HANDLE;
 }
 
@@ -228,18 +229,18 @@ void Presenter::record(std::uint32_t index, bool readback) {
 
 void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
   // One frame in flight: the previous copy must be done before the staging buffer is rewritten.
-  RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, slot_->fence_ptr(), VK_TRUE, UINT64_MAX));
+  RAIO_VK_CHECK(vkWaitForFences(ctx_->device(), 1, slot_->fence_ptr(), VK_TRUE, UINT64_MAX));
   std::uint32_t index = 0;
   for (int attempt = 0;; ++attempt) {
-    const VkResult r = vkAcquireNextImageKHR(ctx_.device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+    const VkResult r = vkAcquireNextImageKHR(ctx_->device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
     if (r == VK_SUCCESS || r == VK_SUBOPTIMAL_KHR) break;
     if (r != VK_ERROR_OUT_OF_DATE_KHR || attempt > 2) vk::throw_vk_error("vkAcquireNextImageKHR", r, __FILE__, __LINE__);
-    vkDeviceWaitIdle(ctx_.device());
+    vkDeviceWaitIdle(ctx_->device());
     destroy_swapchain();
     create_swapchain();
   }
   encode(mean);
-  RAIO_VK_CHECK(vkResetFences(ctx_.device(), 1, slot_->fence_ptr()));
+  RAIO_VK_CHECK(vkResetFences(ctx_->device(), 1, slot_->fence_ptr()));
   record(index, readback);
   const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
   VkSubmitInfo si{};
@@ -251,7 +252,7 @@ void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
   si.pCommandBuffers = slot_->cmd_ptr();
   si.signalSemaphoreCount = 1;
   si.pSignalSemaphores = &rendered_[index];
-  RAIO_VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, slot_->fence()));
+  ctx_->submit(si, slot_->fence());
   VkPresentInfoKHR pi{};
   pi.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
   pi.waitSemaphoreCount = 1;
@@ -259,16 +260,20 @@ void Presenter::present(const std::vector<glm::vec3>& mean, bool readback) {
   pi.swapchainCount = 1;
   pi.pSwapchains = &swapchain_;
   pi.pImageIndices = &index;
-  const VkResult r = vkQueuePresentKHR(ctx_.queue(), &pi);
+  VkResult r;
+  {
+    std::lock_guard<std::mutex> lock(ctx_->queue_mutex());  // the backend may share the queue
+    r = vkQueuePresentKHR(ctx_->queue(), &pi);
+  }
   if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) {
-    vkDeviceWaitIdle(ctx_.device());
+    vkDeviceWaitIdle(ctx_->device());
     destroy_swapchain();
     create_swapchain();
   } else {
     RAIO_VK_CHECK(r);
   }
   if (readback) {
-    RAIO_VK_CHECK(vkWaitForFences(ctx_.device(), 1, slot_->fence_ptr(), VK_TRUE, UINT64_MAX));
+    RAIO_VK_CHECK(vkWaitForFences(ctx_->device(), 1, slot_->fence_ptr(), VK_TRUE, UINT64_MAX));
     const auto* a = static_cast<const std::uint8_t*>(staging_.mapped());
     const auto* b = static_cast<const std::uint8_t*>(readback_.mapped());
     const std::uint32_t w = std::min(width_, extent_.width), h = std::min(height_, extent_.height);

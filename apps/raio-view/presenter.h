@@ -36,7 +36,9 @@ class Presenter {
   // Pixels that differed in the last readback; 0 when the presented image is the uploaded one.
   std::size_t readback_mismatches() const { return mismatches_; }
   std::string format_name() const;
-  std::string device_name() const { return ctx_.info().name; }
+  std::string device_name() const { return ctx_->info().name; }
+  // The device it presents on, for a Vulkan backend rendering there too (one context, one queue).
+  const std::shared_ptr<vk::Context>& context() const { return ctx_; }
 
  private:
   void create_swapchain();
@@ -45,7 +47,7 @@ class Presenter {
   void record(std::uint32_t index, bool readback);
 
   GLFWwindow* window_;
-  vk::Context ctx_;
+  std::shared_ptr<vk::Context> ctx_;
   std::uint32_t width_, height_;
   VkSurfaceKHR surface_ = VK_NULL_HANDLE;
   VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;

@@ -43,10 +43,9 @@ Viewer::Viewer(ViewOptions options, ViewConfig config)
       window_(o_.settings.width, o_.settings.height, "raio-view") {
   presenter_ = std::make_unique<Presenter>(window_.get(), o_.backend.device, o_.backend.validation,
                                            o_.settings.width, o_.settings.height);
-  current_ = o_.backend.backend;
   load_scene(o_.scene);
-  // The backend is made after the scene so a bad scene fails before a slow device start.
-  use_backend(current_);
+  // The devices are made after the scene so a bad scene fails before a slow device start.
+  use_devices(o_.backend.backend);
 }
 
 Viewer::~Viewer() = default;
@@ -78,32 +77,57 @@ void Viewer::rebuild_job() {
   job_ = make_render_job(scene_, live_);  // throws on a bad --camera index, as raio render does
   job_.camera = make_camera(camera_.desc(), live_.width, live_.height);
   ++generation_;
-  if (!current_.empty() && backends_.count(current_)) restart();
+  if (scheduler_) restart();
 }
 
-Backend& Viewer::backend() { return *backends_.at(current_); }
-
-void Viewer::use_backend(const std::string& name) {
-  std::string key = name;
-  if (!backends_.count(name)) {
-    app::BackendRequest req = o_.backend;
-    req.backend = name;
-    app::BackendChoice c = app::choose_backend(req);
-    if (!c.reason.empty()) report("backend " + c.backend->name() + " (" + c.reason + ")");
-    key = c.backend->name();  // "auto" is kept under the name it chose, so Tab reuses it
-    if (!backends_.count(key)) backends_[key] = std::move(c.backend);
+void Viewer::use_devices(const std::string& list) {
+  app::BackendRequest req = o_.backend;
+  req.backend = list;
+  const app::DevicePlan plan = app::plan_devices(req);
+  if (!plan.reason.empty()) report("devices " + list + " (" + plan.reason + ")");
+  std::vector<Backend*> chosen;
+  for (const std::string& id : plan.ids) {
+    // A Vulkan device that is the presenter's renders through the presenter's context.
+    if (!devices_.count(id)) devices_[id] = app::make_device(id, req, presenter_->context());
+    chosen.push_back(devices_.at(id).get());
   }
-  current_ = key;
+  in_use_ = plan.ids;
+  scheduler_ = std::make_unique<TileScheduler>(chosen);
   restart();
 }
 
-void Viewer::restart() {
-  Backend& b = backend();
-  if (loaded_[current_] != generation_) {
-    b.load_scene(job_.prepared);
-    loaded_[current_] = generation_;
+void Viewer::next_devices() {
+  static const char* const kCycle[] = {"cpu", "vulkan", "cpu,vulkan"};
+  app::BackendRequest req = o_.backend;
+  std::size_t at = std::size(kCycle);
+  for (std::size_t i = 0; i < std::size(kCycle) && at == std::size(kCycle); ++i) {
+    req.backend = kCycle[i];
+    try {
+      if (app::plan_devices(req).ids == in_use_) at = i;
+    } catch (const Error&) {
+    }
   }
-  progressive_.restart(job_, b);
+  const char* next = kCycle[(at + 1) % std::size(kCycle)];
+  try {
+    use_devices(next);
+  } catch (const Error& e) {  // keep previewing on the devices that work
+    std::fprintf(stderr, "raio-view: warning: cannot switch to %s: %s\n", next, e.what());
+  }
+}
+
+std::string Viewer::devices_text() const {
+  std::string out;
+  for (const std::string& id : in_use_) out += (out.empty() ? "" : "+") + id;
+  return out;
+}
+
+void Viewer::restart() {
+  for (const std::string& id : in_use_) {
+    if (loaded_[id] == generation_) continue;
+    devices_.at(id)->load_scene(job_.prepared);
+    loaded_[id] = generation_;
+  }
+  progressive_.restart(job_, *scheduler_);
 }
 
 void Viewer::act(Action a) {
@@ -114,15 +138,7 @@ void Viewer::act(Action a) {
       job_.camera = make_camera(camera_.desc(), job_.settings.width, job_.settings.height);
       restart();
       return;
-    case Action::switch_backend: {
-      const std::string next = backend().name() == "cpu" ? "vulkan" : "cpu";
-      try {
-        use_backend(next);
-      } catch (const Error& e) {  // keep previewing on the backend that works
-        std::fprintf(stderr, "raio-view: warning: cannot switch to %s: %s\n", next.c_str(), e.what());
-      }
-      return;
-    }
+    case Action::switch_backend: next_devices(); return;
     case Action::screenshot: screenshot(numbered(config_.screenshot, ++shots_)); return;
     case Action::depth_up:
     case Action::depth_down: {
@@ -200,11 +216,21 @@ void Viewer::update_title(const SampleStats& s, double frame_ms) {
     std::snprintf(buf, sizeof buf, "%s%s %.1f", stages.empty() ? "" : ", ", st.name.c_str(), st.ms);
     stages += buf;
   }
-  Backend& b = backend();
-  std::snprintf(buf, sizeof buf, "raio-view | %s%s%s | %s (%s) | %u/%u spp | frame %.1f ms (%.1f fps) | %s ms | depth %u",
-                spec_.c_str(), job_.settings.kind == FrameKind::render ? "" : " ", job_.settings.kind == FrameKind::render ? "" : kind_name(job_.settings.kind),
-                b.name().c_str(), b.device().c_str(), progressive_.samples(), progressive_.target(), frame_ms,
-                frame_ms > 0 ? 1000.0 / frame_ms : 0.0, stages.c_str(), job_.settings.depth);
+  // Each device and its share of the sample: "cpu 62% + vulkan:0 38%"; one device and its name.
+  std::string devices;
+  if (s.devices.size() == 1) {
+    devices = s.devices[0].id + " (" + s.devices[0].device + ")";
+  } else {
+    for (const DeviceStats& d : s.devices) {
+      std::snprintf(buf, sizeof buf, "%s%s %.0f%%", devices.empty() ? "" : " + ", d.id.c_str(), 100.0 * d.share);
+      devices += buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, "raio-view | %s%s%s | %s | %u/%u spp | frame %.1f ms (%.1f fps) | %s ms | depth %u",
+                spec_.c_str(), job_.settings.kind == FrameKind::render ? "" : " ",
+                job_.settings.kind == FrameKind::render ? "" : kind_name(job_.settings.kind), devices.c_str(),
+                progressive_.samples(), progressive_.target(), frame_ms, frame_ms > 0 ? 1000.0 / frame_ms : 0.0,
+                stages.c_str(), job_.settings.depth);
   window_.set_title(buf);
 }
 
@@ -214,7 +240,7 @@ void Viewer::screenshot(const std::string& path) {
   r.height = job_.settings.height;
   r.image = progressive_.mean();
   write_image(path, r, {});
-  report("screenshot " + path + " (" + std::to_string(progressive_.samples()) + " spp, " + backend().name() + ")");
+  report("screenshot " + path + " (" + std::to_string(progressive_.samples()) + " spp, " + devices_text() + ")");
 }
 
 void Viewer::run() {
@@ -239,7 +265,7 @@ void Viewer::run() {
     if (window_.should_close()) break;
 
     const bool rendering = !progressive_.converged();
-    if (rendering) last = progressive_.step(job_, backend());
+    if (rendering) last = progressive_.step(job_, *scheduler_);
     // Idle: re-present now and then so an exposed window never shows stale content for long.
     if (rendering || presented_samples != progressive_.samples() || scripted || ms_since(last_present) > 250.0) {
       const bool final_frame = scripted && frames + 1 == o_.frames;
@@ -264,16 +290,28 @@ void Viewer::run() {
         throw Error("present", "the presented image differs from the uploaded one in " +
                                      std::to_string(presenter_->readback_mismatches()) + " pixels");
       screenshot(o_.screenshot);
-      char buf[512];
+      char buf[1024];
       const double n = std::max<double>(timed, 1);
+      std::string descriptions;
+      for (const std::string& id : in_use_) descriptions += (descriptions.empty() ? "" : "; ") + devices_.at(id)->device();
       std::snprintf(buf, sizeof buf,
                     "%s on %s (%s), %ux%u, depth %u, %u frames, %u spp: %.1f ms per frame (%.1f fps; render %.1f ms, "
                     "present %.1f ms; %u frames after the first), presented image read back from the %s swapchain: "
                     "identical",
-                    spec_.c_str(), backend().name().c_str(), backend().device().c_str(), job_.settings.width,
+                    spec_.c_str(), devices_text().c_str(), descriptions.c_str(), job_.settings.width,
                     job_.settings.height, job_.settings.depth, frames, progressive_.samples(), frame_sum / n, 1000.0 * n / frame_sum,
                     render_sum / n, present_sum / n, timed, presenter_->format_name().c_str());
-      report(buf);
+      std::string line = buf;
+      if (last.devices.size() > 1) {
+        line += "; last sample's shares:";
+        for (const DeviceStats& d : last.devices) {
+          std::snprintf(buf, sizeof buf, " %s %.0f%%", d.id.c_str(), 100.0 * d.share);
+          line += buf;
+        }
+      }
+      // The presenter's context is held by a backend too: one Vulkan device presents and renders.
+      if (presenter_->context().use_count() > 1) line += "; presenting and rendering on one Vulkan device";
+      report(line);
       break;
     }
   }

@@ -12,6 +12,7 @@
 #include "camera_controller.h"
 #include "config.h"
 #include "engine/renderer.h"
+#include "engine/tile_scheduler.h"
 #include "presenter.h"
 #include "progressive.h"
 #include "window.h"
@@ -38,8 +39,10 @@ class Viewer {
  private:
   void load_scene(const std::string& spec);
   void rebuild_job();
-  Backend& backend();
-  void use_backend(const std::string& name);
+  // Renders on the devices a --backend list names from now on (made on first use, kept).
+  void use_devices(const std::string& list);
+  void next_devices();  // Tab: cpu -> vulkan -> cpu,vulkan -> cpu
+  std::string devices_text() const;  // "cpu+vulkan:0"
   void restart();
   void handle(const Input& input, double dt);
   void act(Action a);
@@ -58,10 +61,11 @@ class Viewer {
   CameraDesc home_;
   CameraController camera_;
   Progressive progressive_;
-  std::map<std::string, std::unique_ptr<Backend>> backends_;
-  std::map<std::string, std::uint64_t> loaded_;  // backend -> job generation it holds
+  std::map<std::string, std::unique_ptr<Backend>> devices_;  // by Backend::id, made on first use
+  std::vector<std::string> in_use_;                          // ids of the devices rendering now
+  std::unique_ptr<TileScheduler> scheduler_;                 // over them
+  std::map<std::string, std::uint64_t> loaded_;  // device -> job generation it holds
   std::uint64_t generation_ = 0;
-  std::string current_;
   int shots_ = 0;
 };
 

@@ -13,12 +13,12 @@
 namespace raio::app {
 namespace {
 
-const char* method_name(IntersectMethod m) { return m == IntersectMethod::watertight ? "watertight" : "mt-epsilon"; }
+const char* method_name(IntersectMethod m) { return intersect_method_name(m); }
 
-std::vector<glm::vec3> render_image(RenderJob& job, Backend& backend, std::uint32_t spp, std::uint32_t seed) {
+std::vector<glm::vec3> render_image(RenderJob& job, Engine& engine, std::uint32_t spp, std::uint32_t seed) {
   job.settings.spp = spp;
   job.settings.seed = seed;
-  return render_frame(job, backend).image;
+  return render_frame(job, *engine.scheduler).image;
 }
 
 struct Point {
@@ -48,9 +48,9 @@ ProfileOutput run_accuracy(const ProfileOptions& o) {
                                              engines[i].spec.threads > engines[ref_engine].spec.threads))
       ref_engine = i;
   RenderJob ref_job = make_render_job(scene, s);
-  engines[ref_engine].backend->load_scene(ref_job.prepared);
-  const std::vector<glm::vec3> r1 = render_image(ref_job, *engines[ref_engine].backend, o.reference_spp, 1001);
-  const std::vector<glm::vec3> r2 = render_image(ref_job, *engines[ref_engine].backend, o.reference_spp, 2002);
+  engines[ref_engine].load_scene(ref_job.prepared);
+  const std::vector<glm::vec3> r1 = render_image(ref_job, engines[ref_engine], o.reference_spp, 1001);
+  const std::vector<glm::vec3> r2 = render_image(ref_job, engines[ref_engine], o.reference_spp, 2002);
   std::vector<glm::vec3> ref(r1.size());
   for (std::size_t i = 0; i < ref.size(); ++i) ref[i] = 0.5f * (r1[i] + r2[i]);
   const ImageError ref_pair = image_error(r1, r2, o.threshold);
@@ -70,7 +70,7 @@ ProfileOutput run_accuracy(const ProfileOptions& o) {
     RenderSettings a = s;
     a.accel = accel;
     RenderJob job = make_render_job(scene, a);
-    for (auto& e : engines) e.backend->load_scene(job.prepared);
+    for (auto& e : engines) e.load_scene(job.prepared);
     for (std::uint32_t spp : o.spp_list)
       for (IntersectMethod m : {IntersectMethod::watertight, IntersectMethod::mt_epsilon}) {
         job.settings.spp = spp;
@@ -127,7 +127,7 @@ ProfileOutput run_accuracy(const ProfileOptions& o) {
                   p.config.c_str(), p.median_ms, p.err.rmse, p.err.share_over, int(p.pareto));
     out.csv += buf;
   }
-  for (const auto& e : engines) out.json["devices"][e.spec.label] = e.backend->device();
+  for (const auto& e : engines) out.json["devices"][e.spec.label] = e.device();
 
   if (!o.quiet) {
     std::printf("raio profile --accuracy: %s, %zu triangles, %ux%u, median of %u runs\n", o.scene.c_str(),

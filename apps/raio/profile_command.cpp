@@ -31,13 +31,15 @@ std::vector<Engine> engines_for(const ProfileOptions& o) {
     if (!vk::list_devices().empty()) backends.push_back("vulkan");
 #endif
   }
+  // CLI11 gives "cpu,vulkan" as one value and "cpu vulkan" as two: each value is one
+  // configuration's device list.
   std::vector<int> threads = o.threads;
   if (threads.empty()) {
     threads.push_back(1);
     const int hw = int(std::thread::hardware_concurrency());
     if (hw > 1) threads.push_back(hw);
   }
-  return make_engines(expand_configs(backends, threads), o.device, o.validation);
+  return make_engines(expand_configs(backends, threads), o.device, o.validation, o.balance);
 }
 
 nlohmann::json header_json(const std::string& mode, const ProfileOptions& o) {
@@ -54,10 +56,14 @@ nlohmann::json header_json(const std::string& mode, const ProfileOptions& o) {
 }
 
 void add_tracks(std::vector<TraceTrack>& tracks, const std::vector<ConfigTimings>& timings) {
+  auto add = [&](const std::string& name, const std::vector<TraceSlice>& slices) {
+    auto it = std::find_if(tracks.begin(), tracks.end(), [&](const TraceTrack& k) { return k.name == name; });
+    if (it == tracks.end()) it = tracks.insert(tracks.end(), TraceTrack{name, {}});
+    it->slices.insert(it->slices.end(), slices.begin(), slices.end());
+  };
   for (const auto& t : timings) {
-    auto it = std::find_if(tracks.begin(), tracks.end(), [&](const TraceTrack& k) { return k.name == t.spec.label; });
-    if (it == tracks.end()) it = tracks.insert(tracks.end(), TraceTrack{t.spec.label, {}});
-    it->slices.insert(it->slices.end(), t.trace.begin(), t.trace.end());
+    add(t.spec.label, t.trace);  // the frames
+    for (const TraceTrack& d : t.device_tracks) add(d.name, d.slices);  // each device's tiles and passes
   }
 }
 
@@ -84,7 +90,8 @@ ProfileOutput run_stage_profile(const ProfileOptions& o) {
   out.json["spp"] = o.settings.spp;
   out.json["triangles"] = job.triangles;
   out.json["accel"] = job.prepared.uses_bvh ? "bvh" : "list";
-  out.json["method"] = o.settings.method == IntersectMethod::watertight ? "watertight" : "mt-epsilon";
+  out.json["method"] = intersect_method_name(o.settings.method);
+  out.json["balance"] = o.balance;
   for (const auto& c : t) out.json["configs"].push_back(timings_json(c));
   out.csv = timings_csv_header() + timings_csv_rows(o.scene, t);
   add_tracks(out.tracks, t);
@@ -189,9 +196,12 @@ void add_profile_command(CLI::App& app) {
   auto accel = std::make_shared<std::string>("auto");
   CLI::App* cmd = app.add_subcommand("profile", "Time every stage on every backend; the paper's suite; accuracy; stability");
   cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str();
-  cmd->add_option("--backend", o->backends, "Backends to compare (cpu,vulkan; default: cpu and any Vulkan device)")
-      ->delimiter(',');
+  cmd->add_option("--backend", o->backends,
+                  "Configurations to compare, each a device list rendering one frame together: `--backend cpu "
+                  "vulkan cpu,vulkan` is three (default: cpu and any Vulkan device, apart)");
   cmd->add_option("--threads", o->threads, "CPU thread counts to compare (default: 1 and all)")->delimiter(',');
+  cmd->add_option("--balance", o->balance, "How a multi-device frame's tiles are dealt: guided or slabs")
+      ->capture_default_str();
   cmd->add_option("--device", o->device, "Vulkan device index or name");
   cmd->add_flag("--validation", o->validation, "Enable Vulkan validation; fail on any message");
   cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures (materials keep their factors)");
@@ -228,20 +238,8 @@ void add_profile_command(CLI::App& app) {
     p.width_set = w->count() > 0;
     p.height_set = h->count() > 0;
     p.runs_set = runs->count() > 0;
-    if (*intersect == "watertight")
-      p.settings.method = IntersectMethod::watertight;
-    else if (*intersect == "mt-epsilon")
-      p.settings.method = IntersectMethod::mt_epsilon;
-    else
-      throw Error("--intersect", "unknown method '" + *intersect + "' (watertight, mt-epsilon)");
-    if (*accel == "auto")
-      p.settings.accel = Accel::auto_select;
-    else if (*accel == "bvh")
-      p.settings.accel = Accel::bvh;
-    else if (*accel == "list")
-      p.settings.accel = Accel::list;
-    else
-      throw Error("--accel", "unknown acceleration '" + *accel + "' (auto, bvh, list)");
+    p.settings.method = parse_intersect_method(*intersect);
+    p.settings.accel = parse_accel(*accel);
     run(p);
   });
 }

@@ -16,7 +16,8 @@ struct ProfileOptions {
   bool no_textures = false;  // load glTF materials with their factors only (texture cost figures)
   std::string scene = "paper:f9";
   RenderSettings settings;  // width, height, spp, depth, seed, method, accel
-  std::vector<std::string> backends;  // empty: cpu, plus vulkan when a device exists
+  std::vector<std::string> backends;  // device lists, one per configuration; empty: cpu, plus vulkan when a device exists
+  std::string balance = "guided";
   std::vector<int> threads;           // empty: 1 and all hardware threads
   std::string device;
   bool validation = false;

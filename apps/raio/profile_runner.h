@@ -1,6 +1,8 @@
-// The profiler's measuring loop: backend configurations (backend x thread count), each made
-// once and given the scene once, then rendered run by run in turn, so drift of a shared
-// machine hits every configuration alike. Summaries go to a table, JSON, CSV and a trace.
+// The profiler's measuring loop: configurations (a device list x the CPU's thread count), each
+// made once and given the scene once, then rendered run by run in turn, so drift of a shared
+// machine hits every configuration alike. A configuration of several devices renders each
+// frame over all of them (one scheduler, kept across runs). Summaries go to a table, JSON, CSV
+// and a trace with one track per device.
 #pragma once
 #include <cstdint>
 #include <cstdio>
@@ -13,24 +15,31 @@
 #include "engine/backend.h"
 #include "engine/chrome_trace.h"
 #include "engine/renderer.h"
+#include "engine/tile_scheduler.h"
 
 namespace raio::app {
 
 struct ConfigSpec {
-  std::string backend;  // cpu or vulkan
-  int threads = 0;      // cpu only
-  std::string label;    // "cpu-1t", "cpu-2t", "vulkan"
+  std::string devices;  // the device list: "cpu", "vulkan", "cpu,vulkan:1"
+  std::string backend;  // the devices' backends, "+"-joined: cpu, vulkan, cpu+vulkan
+  int threads = 0;      // the CPU device's; 0 without one
+  std::string label;    // "cpu-1t", "vulkan", "cpu-1t+vulkan"
 };
 
-// cpu once per thread count, vulkan once (its thread count is the driver's). Throws
-// raio::Error("--backend" / "--threads") for unknown names, repeats and counts below 1.
-std::vector<ConfigSpec> expand_configs(const std::vector<std::string>& backends, const std::vector<int>& threads);
+// A configuration per device list, once per thread count when it has the CPU (lavapipe's
+// thread count is LP_NUM_THREADS). Throws raio::Error("--backend" / "--threads") for bad
+// lists, repeats and counts below 1.
+std::vector<ConfigSpec> expand_configs(const std::vector<std::string>& device_lists, const std::vector<int>& threads);
 
 struct Engine {
   ConfigSpec spec;
-  std::unique_ptr<Backend> backend;
+  std::vector<std::unique_ptr<Backend>> devices;
+  std::unique_ptr<TileScheduler> scheduler;  // over `devices`, kept across runs (it learns their speeds)
+  void load_scene(const PreparedScene& scene);
+  std::string device() const;  // the devices' descriptions, "; "-joined
 };
-std::vector<Engine> make_engines(const std::vector<ConfigSpec>& specs, const std::string& device, bool validation);
+std::vector<Engine> make_engines(const std::vector<ConfigSpec>& specs, const std::string& device, bool validation,
+                                 const std::string& balance = "guided");
 
 struct StageSeries {
   std::string name;
@@ -39,13 +48,21 @@ struct StageSeries {
   std::uint64_t bytes = 0;
 };
 
+struct DeviceSeries {
+  std::string id, device;
+  std::vector<double> share, busy_ms, idle_ms;  // one per timed run
+  std::uint64_t tiles = 0, bytes_host_device = 0;  // of the last run
+};
+
 struct ConfigTimings {
   ConfigSpec spec;
   std::string device;
+  std::vector<DeviceSeries> devices;
   std::vector<StageSeries> stages;
   std::vector<double> frame_ms;
   std::uint64_t primary_rays = 0, shadow_rays = 0, reflection_rays = 0;
-  std::vector<TraceSlice> trace;  // frames and their passes, on the process's clock
+  std::vector<TraceSlice> trace;  // frames, on the process's clock
+  std::vector<TraceTrack> device_tracks;  // per device: its tiles and their passes
   RenderResult last;              // the last timed frame (image kept only when asked)
   std::uint64_t rays() const { return primary_rays + shadow_rays + reflection_rays; }
 };

@@ -8,7 +8,7 @@
 
 namespace raio::app {
 namespace {
-const char* method_name(IntersectMethod m) { return m == IntersectMethod::watertight ? "watertight" : "mt-epsilon"; }
+const char* method_name(IntersectMethod m) { return intersect_method_name(m); }
 }  // namespace
 
 ProfileOutput run_stability(const ProfileOptions& o) {
@@ -44,15 +44,15 @@ ProfileOutput run_stability(const ProfileOptions& o) {
       RenderJob one_job = job;
       one_job.settings.spp = 1;
       for (auto& e : engines) {
-        e.backend->load_scene(job.prepared);
-        RenderResult r = render_frame(job, *e.backend);
+        e.load_scene(job.prepared);
+        RenderResult r = render_frame(job, *e.scheduler);
         RenderResult one;
-        if (c.accumulation) one = render_frame(one_job, *e.backend);
+        if (c.accumulation) one = render_frame(one_job, *e.scheduler);
         StabilityCounts k = evaluate_stability(c, r, c.accumulation ? &one : nullptr);
         k.double_hits = doubles;
         cj["results"].push_back({{"method", method_name(m)},
                                  {"config", e.spec.label},
-                                 {"device", e.backend->device()},
+                                 {"device", e.device()},
                                  {"pixels", k.pixels},
                                  {"holes", k.holes},
                                  {"double_hits", k.double_hits},
@@ -71,7 +71,7 @@ ProfileOutput run_stability(const ProfileOptions& o) {
     }
     out.json["cases"].push_back(cj);
   }
-  for (const auto& e : engines) out.json["devices"][e.spec.label] = e.backend->device();
+  for (const auto& e : engines) out.json["devices"][e.spec.label] = e.device();
   return out;
 }
 

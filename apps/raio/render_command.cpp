@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "backend_choice.h"
@@ -31,6 +32,7 @@ struct RenderOptions {
   std::string stats;
   std::vector<std::string> aov;
   std::string print_graph;  // "", text or dot
+  std::string balance = "guided";
   bool quiet = false;
   bool allow_external_uris = false;
   std::string ambient;     // grey level, R,G,B or env
@@ -40,6 +42,17 @@ struct RenderOptions {
   int scene_index = -1;
   bool no_textures = false;
 };
+
+// "cpu 64% (x86-64, ...), vulkan:0 36% (llvmpipe ...)": each device and its share of the frame.
+std::string device_summary(const FrameStats& s) {
+  std::string out;
+  char buf[64];
+  for (const DeviceStats& d : s.devices) {
+    std::snprintf(buf, sizeof buf, " %.0f%%", 100.0 * d.share);
+    out += (out.empty() ? "" : ", ") + d.id + (d.failed ? " failed" : buf) + " (" + d.device + ")";
+  }
+  return out;
+}
 
 // "v" or "r,g,b": finite numbers, for colour options.
 glm::vec3 parse_color(const std::string& text, const char* flag) {
@@ -73,20 +86,8 @@ std::string stage_summary(const FrameStats& s) {
 
 void run(const RenderOptions& o) {
   RenderSettings s = o.settings;
-  if (o.intersect == "watertight")
-    s.method = IntersectMethod::watertight;
-  else if (o.intersect == "mt-epsilon")
-    s.method = IntersectMethod::mt_epsilon;
-  else
-    throw Error("--intersect", "unknown method '" + o.intersect + "' (watertight, mt-epsilon)");
-  if (o.accel == "auto")
-    s.accel = Accel::auto_select;
-  else if (o.accel == "bvh")
-    s.accel = Accel::bvh;
-  else if (o.accel == "list")
-    s.accel = Accel::list;
-  else
-    throw Error("--accel", "unknown acceleration '" + o.accel + "' (auto, bvh, list)");
+  s.method = parse_intersect_method(o.intersect);
+  s.accel = parse_accel(o.accel);
   s.aov = !o.aov.empty();
   if (o.ambient == "env")
     s.ambient_from_environment = true;
@@ -114,36 +115,57 @@ void run(const RenderOptions& o) {
     std::fprintf(stderr, "raio: warning: %s: dropped %zu zero-area and %zu non-finite triangles\n",
                  scene.source.c_str(), scene.dropped_degenerate, scene.dropped_nonfinite);
   RenderJob job = make_render_job(scene, s);
-  if (!o.print_graph.empty()) {
-    const std::size_t tile = std::min<std::size_t>(std::size_t(s.width) * s.height, 1u << 20);
-    RenderGraph g = graph_for(job, tile);
-    std::cout << (o.print_graph == "dot" ? g.graph.to_graphviz() : g.graph.to_text());
-  }
 
-  BackendChoice choice = choose_backend(o.backend);
+  const SchedulerOptions scheduling = scheduler_options(o.balance);
+  DeviceSet devices = make_devices(o.backend);
   // Notes only once nothing else can fail before rendering: a bad flag stays a one-line error.
   if (!o.quiet)
     for (const auto& n : job.notes) std::fprintf(stderr, "raio: note: %s\n", n.c_str());
-  if (!o.quiet && !choice.reason.empty())
-    std::fprintf(stderr, "raio: backend %s (%s)\n", choice.backend->name().c_str(), choice.reason.c_str());
-  choice.backend->load_scene(job.prepared);
-  // The image is written band by band as tiles finish (memory grows with the tile, not the
-  // frame) into a temporary that only becomes o.output once everything below has worked.
-  ImageWriter image(o.output, s.width, s.height, o.aov);
+  if (!o.quiet && !devices.reason.empty()) {
+    std::string names;
+    for (const auto& d : devices.devices) names += (names.empty() ? "" : ",") + d->id();
+    std::fprintf(stderr, "raio: backend %s (%s)\n", names.c_str(), devices.reason.c_str());
+  }
+  for (const auto& d : devices.devices) d->load_scene(job.prepared);  // once per device
+  TileScheduler scheduler(devices.pointers(), scheduling);
+  // The image is written band by band as the devices finish them (memory grows with a band,
+  // not the frame) into a temporary that only becomes o.output once everything below has worked.
+  // It is opened with the first band: a frame that fails before (every device lost) leaves no
+  // half-begun file for the image library to complain about.
+  const PixelRect region = frame_region(s);
+  std::optional<ImageWriter> writer;
+  auto image = [&]() -> ImageWriter& {
+    if (!writer) writer.emplace(o.output, region.w, region.h, o.aov);
+    return *writer;
+  };
   Progress progress("rendering", !o.quiet);
-  RenderResult result = render_frame(job, *choice.backend, [&](double f) { progress.update(f); },
-                                     [&](std::size_t, std::span<const glm::vec3> radiance,
-                                         std::span<const gpu::AovItem> aov) {
-                                       // Exposure and tone mapping for 8-bit output; EXR stays linear.
-                                       if (format != ImageFormat::png || display.identity()) {
-                                         image.write(radiance, aov);
-                                         return;
-                                       }
-                                       std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
-                                       apply_display_transform(shown, display);
-                                       image.write(shown, aov);
-                                     });
+  FrameCallbacks cb;
+  cb.progress = [&](double f) { progress.update(f); };
+  cb.sink = [&](std::size_t, std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
+    // Exposure and tone mapping for 8-bit output; EXR stays linear.
+    if (format != ImageFormat::png || display.identity()) {
+      image().write(radiance, aov);
+      return;
+    }
+    std::vector<glm::vec3> shown(radiance.begin(), radiance.end());
+    apply_display_transform(shown, display);
+    image().write(shown, aov);
+  };
+  bool printed = false;
+  cb.started = [&](const TileScheduler& d) {
+    // The graphs the devices run, as they were built for the frame (once, not per band).
+    if (o.print_graph.empty() || printed) return;
+    printed = true;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.failed(i)) continue;
+      if (d.size() > 1) std::cout << "device " << d.device(i).id() << ": ";
+      std::cout << (o.print_graph == "dot" ? d.graph(i).graph.to_graphviz() : d.graph(i).graph.to_text());
+    }
+    std::cout.flush();
+  };
+  RenderResult result = render_frame(job, scheduler, cb);
   progress.finish();
+  for (const std::string& w : result.stats.warnings) std::fprintf(stderr, "raio: warning: %s\n", w.c_str());
   if (o.backend.validation && validation_messages() > 0)
     throw Error("--validation", std::to_string(validation_messages()) + " Vulkan validation message(s)");
 
@@ -153,12 +175,12 @@ void run(const RenderOptions& o) {
     const std::string text = stats_json(job, result).dump(2) + "\n";
     stats->write_all(text.data(), text.size());
   }
-  image.finish();
+  image().finish();
   if (stats) stats->commit();
   const FrameStats& st = result.stats;
   if (!o.quiet)
-    std::printf("raio: %s (%s) %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
-                st.backend.c_str(), st.device.c_str(), s.width, s.height, s.spp, job.triangles,
+    std::printf("raio: %s %ux%u %u spp, %zu triangles, %s: %s; frame %.1f ms, %.2f Mrays/s -> %s\n",
+                device_summary(st).c_str(), result.width, result.height, s.spp, job.triangles,
                 job.prepared.uses_bvh ? "bvh" : "list", stage_summary(st).c_str(), st.frame_ms, st.mrays_per_s(),
                 o.output.c_str());
 }
@@ -175,11 +197,17 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--spp", o->settings.spp, "Samples per pixel (1: pixel centres; more: stratified jitter)")
       ->capture_default_str();
   cmd->add_option("--depth", o->settings.depth, "Mirror bounces after the camera ray")->capture_default_str();
-  cmd->add_option("--threads", o->backend.threads, "CPU threads (0: all; at most 4096)")->capture_default_str();
-  cmd->add_option("--backend", o->backend.backend, "auto, cpu or vulkan")->capture_default_str();
+  cmd->add_option("--threads", o->backend.threads, "The CPU device's threads (0: all; at most 4096; lavapipe's are LP_NUM_THREADS)")
+      ->capture_default_str();
+  cmd->add_option("--backend", o->backend.backend,
+                  "Devices, a comma list: cpu, vulkan, vulkan:INDEX, vulkan:NAME; or all, or auto (every hardware "
+                  "GPU, else the CPU)")
+      ->capture_default_str();
+  cmd->add_option("--balance", o->balance, "How tiles are dealt over devices: guided or slabs (see docs/hybrid.md)")
+      ->capture_default_str();
   cmd->add_option("--cpu-batch", o->backend.cpu_batch,
                   "CPU pixels per batch (default 2048; the tile size streams each pass over the whole tile)");
-  cmd->add_option("--device", o->backend.device, "Vulkan device index or name (see raio info)");
+  cmd->add_option("--device", o->backend.device, "The Vulkan device `vulkan` means: index or name (see raio info)");
   cmd->add_flag("--validation", o->backend.validation, "Enable Vulkan validation; fail on any message");
   cmd->add_option("--camera", o->settings.camera, "Camera index in the file (-1: the first, or auto-framed)")
       ->capture_default_str();

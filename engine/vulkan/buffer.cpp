@@ -105,8 +105,11 @@ void upload(const Context& ctx, VkCommandPool pool, const Buffer& dst, const voi
   si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cmd;
-  RAIO_VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &si, VK_NULL_HANDLE));
-  RAIO_VK_CHECK(vkQueueWaitIdle(ctx.queue()));
+  {
+    std::lock_guard<std::mutex> lock(ctx.queue_mutex());
+    RAIO_VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &si, VK_NULL_HANDLE));
+    RAIO_VK_CHECK(vkQueueWaitIdle(ctx.queue()));
+  }
   vkFreeCommandBuffers(ctx.device(), pool, 1, &cmd);
 }
 

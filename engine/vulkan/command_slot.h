@@ -1,6 +1,8 @@
 // One resettable primary command buffer with its pool and fence: what every submitter here
 // (the backend's tile submits, the preview's present) records into and waits on.
 #pragma once
+#include <functional>
+
 #include <vulkan/vulkan.h>
 
 namespace raio::vk {
@@ -21,6 +23,9 @@ class CommandSlot {
   // cmd() as an lvalue, for VkSubmitInfo::pCommandBuffers.
   const VkCommandBuffer* cmd_ptr() const { return &cmd_; }
   const VkFence* fence_ptr() const { return &fence_; }
+  // Records cmd() with `record`, submits it to ctx's queue and waits for it (one-off work:
+  // clears, film copies). The fence must be unsignalled (the slot is idle).
+  void run(const Context& ctx, const std::function<void(VkCommandBuffer)>& record);
 
  private:
   VkDevice device_ = VK_NULL_HANDLE;

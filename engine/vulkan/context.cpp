@@ -191,6 +191,11 @@ Context::Context(const std::string& device_spec, bool validation, const std::vec
   vkGetDeviceQueue(device_, family_, 0, &queue_);
 }
 
+void Context::submit(const VkSubmitInfo& info, VkFence fence) const {
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  RAIO_VK_CHECK(vkQueueSubmit(queue_, 1, &info, fence));
+}
+
 Context::~Context() {
   if (device_) {
     vkDeviceWaitIdle(device_);

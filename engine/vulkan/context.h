@@ -2,6 +2,7 @@
 // of Vulkan every other piece of engine/vulkan/ builds on. Owns them; destroys in reverse.
 #pragma once
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,10 @@ class Context {
   const VkPhysicalDeviceLimits& limits() const { return props_.limits; }
   const VkPhysicalDeviceMemoryProperties& memory() const { return memory_; }
   bool validation() const { return validation_; }
+  // vkQueueSubmit under the queue's lock: a queue is externally synchronized and the preview's
+  // presenter and the backend may share this context from different threads.
+  void submit(const VkSubmitInfo& info, VkFence fence) const;
+  std::mutex& queue_mutex() const { return queue_mutex_; }
 
  private:
   Instance instance_;
@@ -67,6 +72,7 @@ class Context {
   std::uint32_t family_ = 0;
   VkDevice device_ = VK_NULL_HANDLE;
   VkQueue queue_ = VK_NULL_HANDLE;
+  mutable std::mutex queue_mutex_;
 };
 
 }  // namespace raio::vk

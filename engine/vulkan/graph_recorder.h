@@ -1,8 +1,10 @@
 // The Vulkan executor of the frame graph: records every pass of one tile, for a run of
-// samples, into one command buffer. Each pass is one compute dispatch; the barriers before it
-// come from FrameGraph::barriers_before(); bounces after the camera rays launch with
-// vkCmdDispatchIndirect from counts the device itself wrote; a timestamp follows each pass.
-// Nothing here waits for the device: the caller submits once and reads back once.
+// samples, into one command buffer, working from the passes' declarations alone. Each pass is
+// one compute dispatch (over the tile's pixels, a single invocation, or indirect from the
+// buffer it declares as dispatch arguments); the barriers before it are the graph's hazards
+// with access masks from the uses on both sides; a timestamp follows each pass. Buffers the
+// graph marks zeroed start each submit at zero. Nothing here waits for the device: the caller
+// submits once and reads back once.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -21,13 +23,10 @@ struct RecordTarget {
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   Pipelines* pipelines = nullptr;
   const TimestampPool* stamps = nullptr;
-  // Descriptor set by ray-queue parity: set[p] binds rays_in = rays[p], rays_out = rays[1-p].
-  VkDescriptorSet sets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
-  std::vector<VkBuffer> physical;  // VkBuffer of each graph BufferId
-  VkBuffer counters = VK_NULL_HANDLE;
-  VkBuffer dispatch = VK_NULL_HANDLE;
-  std::uint32_t spec_flags = 0;  // fp.flags as the pipelines are specialized
-  std::uint32_t dispatch_ranges = 1;  // gpu::PassParams::dispatch_ranges
+  std::vector<VkDescriptorSet> pass_sets;  // by PassId: the pass's buffers at their bindings
+  std::vector<VkBuffer> physical;          // VkBuffer of each graph BufferId
+  std::uint32_t spec_flags = 0;            // fp.flags as the pipelines are specialized
+  std::uint32_t dispatch_ranges = 1;       // the device profile's
 };
 
 struct RecordedTile {
@@ -40,5 +39,12 @@ std::uint32_t stamps_needed(const RenderGraph& rg, std::uint32_t samples);
 
 RecordedTile record_graph(const RecordTarget& t, const RenderGraph& rg, const gpu::FrameParams& fp,
                           std::uint32_t samples);
+
+// The pipelines record_graph binds for this graph (to compile them ahead of the first tile).
+struct SpecKey;
+std::vector<SpecKey> pipeline_keys(const RenderGraph& rg, std::uint32_t spec_flags, std::uint32_t light_count);
+
+// Vulkan access of a declared use (the recorder's barriers, the backend's buffer usages).
+VkAccessFlags access_flags(Access a);
 
 }  // namespace raio::vk

@@ -21,7 +21,7 @@ VkDescriptorType descriptor_type(std::uint32_t binding) {
   }
 }
 
-Pipelines::Pipelines(const Context& ctx) : device_(ctx.device()) {
+Pipelines::Pipelines(const Context& ctx, const DeviceProfile& profile) : device_(ctx.device()), profile_(profile) {
   std::vector<VkDescriptorSetLayoutBinding> bindings(gpu::RAIO_BINDING_COUNT);
   for (std::uint32_t b = 0; b < gpu::RAIO_BINDING_COUNT; ++b) {
     bindings[b].binding = b;
@@ -70,10 +70,14 @@ VkShaderModule Pipelines::module(const std::string& kernel) {
 
 VkPipeline Pipelines::get(const SpecKey& key) {
   if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;
-  const std::uint32_t values[3] = {key.flags, key.light_count, key.has_output_queue ? 1u : 0u};
-  const VkSpecializationMapEntry entries[3] = {
-      {gpu::RAIO_SPEC_FLAGS, 0, 4}, {gpu::RAIO_SPEC_LIGHT_COUNT, 4, 4}, {gpu::RAIO_SPEC_HAS_OUTPUT_QUEUE, 8, 4}};
-  VkSpecializationInfo spec{3, entries, sizeof(values), values};
+  const std::uint32_t values[5] = {key.flags, key.light_count, key.has_output_queue ? 1u : 0u,
+                                   profile_.texel_reads ? 1u : 0u, profile_.dispatch_ranges};
+  const VkSpecializationMapEntry entries[5] = {{gpu::RAIO_SPEC_FLAGS, 0, 4},
+                                               {gpu::RAIO_SPEC_LIGHT_COUNT, 4, 4},
+                                               {gpu::RAIO_SPEC_HAS_OUTPUT_QUEUE, 8, 4},
+                                               {gpu::RAIO_SPEC_TEXEL_READS, 12, 4},
+                                               {gpu::RAIO_SPEC_DISPATCH_RANGES, 16, 4}};
+  VkSpecializationInfo spec{5, entries, sizeof(values), values};
   VkComputePipelineCreateInfo ci{};
   ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
   ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;

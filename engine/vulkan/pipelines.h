@@ -10,6 +10,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include "device_profile.h"
+
 namespace raio::vk {
 
 class Context;
@@ -30,7 +32,9 @@ struct SpecKey {
 
 class Pipelines {
  public:
-  explicit Pipelines(const Context& ctx);
+  // The profile's choices (texel or storage reads, dispatch ranges) are specialization
+  // constants of every pipeline.
+  Pipelines(const Context& ctx, const DeviceProfile& profile);
   ~Pipelines();
   Pipelines(const Pipelines&) = delete;
   Pipelines& operator=(const Pipelines&) = delete;
@@ -44,6 +48,7 @@ class Pipelines {
  private:
   VkShaderModule module(const std::string& kernel);
   VkDevice device_;
+  DeviceProfile profile_;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   std::map<std::string, VkShaderModule> modules_;

@@ -1,5 +1,5 @@
 // The Vulkan compute backend: the frame graph's passes as SPIR-V dispatches on one compute
-// queue, one submit and one readback per tile. See graph_recorder.h for how a tile is
+// queue, one submit per tile and sample chunk; the film stays in device memory until resolve. See graph_recorder.h for how a tile is
 // recorded and kernels/shared/bindings.h for the kernels' interface.
 #pragma once
 #include <cstddef>
@@ -12,10 +12,22 @@
 
 namespace raio::vk {
 
+class Context;
+
 struct VulkanOptions {
   std::string device;  // "" = default choice (discrete, then integrated, then any), INDEX or NAME substring
   bool validation = false;  // VK_LAYER_KHRONOS_validation with synchronization validation
+  std::string profile;      // "" by the driver; "cpu-simd" or "gpu" to force one (tests)
+  // An existing device to share (the preview's presenter); device and validation are then its.
+  std::shared_ptr<Context> context;
 };
+
+inline VulkanOptions vulkan_options(std::string device, bool validation) {
+  VulkanOptions o;
+  o.device = std::move(device);
+  o.validation = validation;
+  return o;
+}
 
 // Throws raio::Error("vulkan", "no Vulkan device ...") when none can be made.
 std::unique_ptr<Backend> make_vulkan_backend(const VulkanOptions& options);

@@ -23,8 +23,8 @@ RAIO_FN float intersect_box(vec3 org, vec3 inv_dir, vec3 bmin, vec3 bmax, float 
 }
 
 // intersect_box's answer (the same hit or miss, the same entry distance up to the sign of a
-// zero) from fewer instructions where GLSL's float min and max are costly (lavapipe gives
-// them NaN semantics, three instructions each). neg = lessThan(inv_dir, vec3(0)), per ray.
+// zero) from fewer instructions where GLSL's float min and max are costly (a compiler that
+// gives them NaN semantics spends three instructions on each). neg = lessThan(inv_dir, vec3(0)), per ray.
 // - The planes a ray enters and leaves are picked by the signs of its inverse direction, so
 //   per axis the entry and exit distances need no min/max: with bmin <= bmax and a finite,
 //   non-zero inverse (safe_inverse), (bmin - o) * inv <= (bmax - o) * inv for inv > 0 and the

@@ -1,5 +1,5 @@
-// Integer quotient and remainder for the kernels through a float division. On lavapipe (and
-// other SIMD compilers without a vector integer divide) a uint division is scalarized, one
+// Integer quotient and remainder for the kernels through a float division. On SIMD shader
+// compilers without a vector integer divide a uint division is scalarized, one
 // hardware divide per lane; the float one is a single vector instruction. Exact, not
 // approximate: float(a) / float(b) is within 3 * 2^-24 relative (a 2.5 ulp division still
 // leaves it within one) of a / b, so for quotients below 2^21 the truncated value is off by at

@@ -45,7 +45,7 @@ struct RayItem {
   vec3 origin;
   float tmax;
   vec3 dir;
-  uint pixel;       // index into the film (global pixel index)
+  uint pixel;       // index into the device's film (a pixel of the frame's region, row-major)
   vec3 throughput;  // product of mirror reflectances along the path
   uint depth;       // bounce number, 0 for camera rays
 };
@@ -237,12 +237,20 @@ struct SkyParams {
   uint pad0;
 };
 
-// Everything a pass needs besides buffers; fits a 128-byte push-constant block.
+// Everything a pass needs besides buffers; fits a 128-byte push-constant block with PassParams.
+// A tile is a rectangle of the image; the film a device accumulates into covers the frame's
+// region (the whole image, or a crop of it), so a pixel has two indices: y * width + x in the
+// image (the sample sequence's key) and its place in the film (RayItem.pixel). Tile fields left
+// at zero mean the whole image as one tile into a film of the whole image (tests, benchmarks).
 struct FrameParams {
-  uint width;
+  uint width;   // of the whole image: the camera's frame
   uint height;
-  uint tile_offset;  // first global pixel index of the tile
-  uint tile_pixels;  // pixels in this tile
+  uint tile_x;  // the tile's top-left pixel in the image
+  uint tile_y;
+  uint tile_width;   // 0: the image width
+  uint tile_pixels;  // tile_width * the tile's rows
+  uint film_base;    // film index of the tile's top-left pixel
+  uint film_stride;  // film entries per row (the region's width); 0: the tile width
   uint sample_index;
   uint spp;
   uint seed;
@@ -270,7 +278,7 @@ static_assert(sizeof(Light) == 64 && offsetof(Light, intensity) == 32);
 static_assert(sizeof(Camera) == 80 && offsetof(Camera, forward) == 64);
 static_assert(sizeof(BvhNode) == 32 && offsetof(BvhNode, bmax) == 16);
 static_assert(sizeof(AovItem) == 32);
-static_assert(sizeof(FrameParams) == 64 && offsetof(FrameParams, ambient) == 48);
+static_assert(sizeof(FrameParams) == 80 && offsetof(FrameParams, ambient) == 64);
 static_assert(sizeof(TriangleUVs) == 48 && sizeof(TriangleColors) == 48 && sizeof(TriangleTangents) == 48);
 static_assert(sizeof(ShadingMaterial) == 80 && offsetof(ShadingMaterial, base_texture) == 48);
 static_assert(sizeof(TextureRef) == 48 && offsetof(TextureRef, levels) == 32);

@@ -5,6 +5,7 @@
 //   Lo = f E cos(theta_i),   E = I / d^2 for a point light of I candela.
 #ifndef RAIO_PHONG_H
 #define RAIO_PHONG_H
+#include "exact_pow.h"
 #include "layout.h"
 
 RAIO_NAMESPACE_BEGIN

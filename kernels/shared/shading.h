@@ -48,8 +48,10 @@ RAIO_FN lane_vec3 phong_brdf(lane_vec3 kd, lane_vec3 ks, lane_float s, lane_vec3
   lane_float c = dot(reflect(-wi, n), wo);
   lane_bool lobe = c > 0.0f && (ks.x > 0.0f || ks.y > 0.0f || ks.z > 0.0f);
   if (RAIO_ANY(lobe)) {
-    // The paper skips pow() at shininess 1; pow(c, 1) == c, so the result is the same.
-    f = RAIO_SELECT(lobe, f + ks * ((s + 2.0f) / (2.0f * RAIO_PI) * pow(c, s)), f);
+    // The paper skips pow() at shininess 1, and so do we: c^1 is c exactly. exact_pow
+    // (exact_pow.h), not a driver's pow(), so every device computes the same bits; its lane
+    // form evaluates only lanes with c > 0, the others are selected away.
+    f = RAIO_SELECT(lobe, f + ks * ((s + 2.0f) / (2.0f * RAIO_PI) * RAIO_SELECT(s == 1.0f, c, exact_pow(c, s))), f);
   }
   return f;
 }

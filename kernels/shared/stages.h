@@ -17,17 +17,27 @@
 
 RAIO_NAMESPACE_BEGIN
 
-// raygen: camera ray for tile-local index `local` of the current sample.
+// Tile-local index -> (x, y) in the image and the pixel's film index. Tiles are filled row by
+// row; a zero tile_width means whole image rows, a zero film_stride a film as wide as the tile.
+RAIO_FN uvec3 tile_pixel(RAIO_IN(FrameParams) fp, uint local) {
+  uint tw = (fp.tile_width != 0u) ? fp.tile_width : fp.width;
+  uint stride = (fp.film_stride != 0u) ? fp.film_stride : tw;
+  uvec2 row_col = exact_divmod(local, tw);
+  return uvec3(fp.tile_x + row_col.y, fp.tile_y + row_col.x, fp.film_base + row_col.x * stride + row_col.y);
+}
+
+// raygen: camera ray for tile-local index `local` of the current sample. The sample sequence
+// is keyed by the pixel's place in the image, never by the tile or film it lands in, so any
+// tiling, region or device gives the same rays.
 RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint local) {
-  uint pixel = fp.tile_offset + local;
-  uint state = rng_seed(pixel, fp.sample_index, fp.seed);
+  uvec3 p = tile_pixel(fp, local);
+  uint state = rng_seed(p.y * fp.width + p.x, fp.sample_index, fp.seed);
   vec2 off = sample_offset(fp.sample_index, fp.spp, state);
-  uvec2 row_col = exact_divmod(pixel, fp.width);
-  vec2 px = vec2(float(row_col.y), float(row_col.x)) + off;
+  vec2 px = vec2(float(p.x), float(p.y)) + off;
   RayItem r;
   camera_ray(cam, px, r.origin, r.dir);
   r.tmax = RAIO_FAR;
-  r.pixel = pixel;
+  r.pixel = p.z;
   r.throughput = vec3(1.0f);
   r.depth = 0u;
   return r;
@@ -81,8 +91,33 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
   ShadowItem sh;
   sh.pixel = ray.pixel;
   sh.pad = 0u;
+#ifdef __cplusplus
   shadow_ray(RAIO_LIGHT(li), s.p, s.ng, s.ns, ray.dir, ray.throughput, s.mat.diffuse, s.mat.specular,
              s.mat.shininess, sh.origin, sh.dir, sh.tmax, sh.radiance);
+#else
+  // The GLSL kernel spells shadow_ray out as early returns. Calling shadow_ray here (any form
+  // tried: members or locals as out-arguments, early returns inside it) made lavapipe's shade
+  // pipeline draw Vulkan synchronization-validation hazards (RAYS_IN and SHADOWS read after
+  // write) under main's scheduler, though the module's descriptor accesses are unchanged;
+  // cause not found. Same operations in the same order as shadow_ray: the bits are the same,
+  // which the cross-backend tests check.
+  sh.radiance = vec3(0.0f);
+  sh.tmax = 0.0f;
+  sh.origin = s.p;
+  sh.dir = vec3(0.0f, 0.0f, 1.0f);
+  Light l = RAIO_LIGHT(li);
+  vec3 wi;
+  float dist;
+  vec3 e = light_incident(l, s.p, wi, dist);
+  float cos_s = dot(s.ns, wi);
+  if (cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f) return sh;
+  vec3 rad = ray.throughput * phong_brdf(s.mat.diffuse, s.mat.specular, s.mat.shininess, s.ns, wi, -ray.dir) * e * cos_s;
+  if (rad.x <= 1.0e-30f && rad.y <= 1.0e-30f && rad.z <= 1.0e-30f) return sh;
+  sh.origin = offset_ray_origin(s.p, s.ng);
+  sh.dir = wi;
+  sh.tmax = (l.type == RAIO_LIGHT_DIRECTIONAL) ? RAIO_FAR : dist * 0.9999f;
+  sh.radiance = rad;
+#endif
   return sh;
 }
 
@@ -127,12 +162,10 @@ RAIO_FN AovItem aov_miss() {
 }
 
 // The paper's F5 and F6 tests: raster-only fills, one colour per pixel from its x or y.
-RAIO_FN vec3 fill_color(RAIO_IN(FrameParams) fp, uint local, bool by_x) {
-  uint pixel = fp.tile_offset + local;
-  uvec2 row_col = exact_divmod(pixel, fp.width);
-  float x = float(row_col.y) / float(max(fp.width, 2u) - 1u);
-  float y = float(row_col.x) / float(max(fp.height, 2u) - 1u);
-  return by_x ? vec3(x, 1.0f - x, 0.5f) : vec3(0.5f, y, 1.0f - y);
+RAIO_FN vec3 fill_color(RAIO_IN(FrameParams) fp, uint x, uint y, bool by_x) {
+  float fx = float(x) / float(max(fp.width, 2u) - 1u);
+  float fy = float(y) / float(max(fp.height, 2u) - 1u);
+  return by_x ? vec3(fx, 1.0f - fx, 0.5f) : vec3(0.5f, fy, 1.0f - fy);
 }
 
 // The paper's F7 test: the ray direction as a colour.

@@ -15,7 +15,7 @@ namespace raio::test {
 void expect_backends_agree(const std::string& label, const Scene& scene, const RenderSettings& settings) {
   SCOPED_TRACE(label);
   const std::size_t before = vk::validation_message_count();
-  auto vkb = vk::make_vulkan_backend({"", true});  // throws (test fails) without a device
+  auto vkb = vk::make_vulkan_backend(vk::vulkan_options("", true));  // throws (test fails) without a device
   auto cpub = cpu::make_cpu_backend(0);
   const RenderResult a = render_with(scene, *cpub, settings);
   const RenderResult b = render_with(scene, *vkb, settings);
