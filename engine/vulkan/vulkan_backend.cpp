@@ -450,7 +450,17 @@ class VulkanBackend final : public Backend {
         const std::uint32_t twin = gpu::texel_twin(u.binding);
         const bool texel_read = profile_.texel_reads && twin != gpu::RAIO_NO_TWIN && reads(u.access) &&
                                 u.access != Access::indirect;
-        if (!texel_read || writes(u.access)) c[u.binding] = {buf->get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
+        if (!texel_read || writes(u.access)) {
+          c[u.binding] = {buf->get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
+        } else {
+          // The kernel still holds the storage path of this read (ray_word and the like pick
+          // the texel path by a specialization constant), and the validation layer counts its
+          // loads. The writable stand-in there would be a buffer an earlier pass wrote through
+          // a binding it does not use (shade's AOV or RAYS_OUT), with no barrier: a
+          // read-after-write hazard on RAYS_IN or SHADOWS. The read-only stand-in is never
+          // written.
+          c[u.binding] = {dummy_read_.get(), VK_WHOLE_SIZE, VK_NULL_HANDLE};
+        }
         if (texel_read) {
           if (!view || !view->get()) throw Error("vulkan", "binding " + std::to_string(u.binding) + " has no texel view");
           c[twin] = {VK_NULL_HANDLE, 0, view->get()};
