@@ -91,33 +91,11 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
   ShadowItem sh;
   sh.pixel = ray.pixel;
   sh.pad = 0u;
-#ifdef __cplusplus
+  // One formula for all three backends (shading.h). The merge's GLSL copy of it, spelled out
+  // as early returns, was a workaround for validation hazards whose cause was the Vulkan
+  // backend's stand-in buffers (engine/vulkan/vulkan_backend.cpp, make_pass_sets), not this call.
   shadow_ray(RAIO_LIGHT(li), s.p, s.ng, s.ns, ray.dir, ray.throughput, s.mat.diffuse, s.mat.specular,
              s.mat.shininess, sh.origin, sh.dir, sh.tmax, sh.radiance);
-#else
-  // The GLSL kernel spells shadow_ray out as early returns. Calling shadow_ray here (any form
-  // tried: members or locals as out-arguments, early returns inside it) made lavapipe's shade
-  // pipeline draw Vulkan synchronization-validation hazards (RAYS_IN and SHADOWS read after
-  // write) under main's scheduler, though the module's descriptor accesses are unchanged;
-  // cause not found. Same operations in the same order as shadow_ray: the bits are the same,
-  // which the cross-backend tests check.
-  sh.radiance = vec3(0.0f);
-  sh.tmax = 0.0f;
-  sh.origin = s.p;
-  sh.dir = vec3(0.0f, 0.0f, 1.0f);
-  Light l = RAIO_LIGHT(li);
-  vec3 wi;
-  float dist;
-  vec3 e = light_incident(l, s.p, wi, dist);
-  float cos_s = dot(s.ns, wi);
-  if (cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f) return sh;
-  vec3 rad = ray.throughput * phong_brdf(s.mat.diffuse, s.mat.specular, s.mat.shininess, s.ns, wi, -ray.dir) * e * cos_s;
-  if (rad.x <= 1.0e-30f && rad.y <= 1.0e-30f && rad.z <= 1.0e-30f) return sh;
-  sh.origin = offset_ray_origin(s.p, s.ng);
-  sh.dir = wi;
-  sh.tmax = (l.type == RAIO_LIGHT_DIRECTIONAL) ? RAIO_FAR : dist * 0.9999f;
-  sh.radiance = rad;
-#endif
   return sh;
 }
 
