@@ -22,8 +22,11 @@ using Clock = std::chrono::steady_clock;
 
 // Batch-local instances of the graph's transient buffers, made from their declarations: a
 // per-pixel buffer holds a batch's worth, a fixed one (counters) its declared size.
+struct alignas(64) CacheLine {
+  std::uint32_t words[16];
+};
 struct BatchBuffers {
-  std::vector<std::vector<std::uint32_t>> data;  // by BufferId; empty for persistent buffers
+  std::vector<std::vector<CacheLine>> data;  // by BufferId; empty for persistent buffers
   std::vector<std::uint8_t> occluded;            // occlude's answers, one per shadow slot
   const RenderGraph* graph = nullptr;
   void prepare(const RenderGraph& rg, std::size_t batch) {
@@ -36,7 +39,7 @@ struct BatchBuffers {
       const BufferDecl& d = g.buffer(b);
       if (d.lifetime != Lifetime::transient) continue;
       const std::size_t elements = d.per_pixel ? d.per_pixel * batch : d.capacity;
-      data[b].assign((elements * d.element_size + 3) / 4, 0u);
+      data[b].assign((elements * d.element_size + 63) / 64, CacheLine{});
       if (d.per_pixel) shadows = std::max(shadows, elements);  // the shadow slots are the largest queue
     }
     occluded.assign(shadows, 0);
@@ -47,7 +50,7 @@ struct BatchBuffers {
   }
   void zero(const FrameGraph& g) {
     for (BufferId b = 0; b < g.buffer_count(); ++b)
-      if (g.buffer(b).zeroed) std::fill(data[b].begin(), data[b].end(), 0u);
+      if (g.buffer(b).zeroed) std::fill(data[b].begin(), data[b].end(), CacheLine{});
   }
 };
 

@@ -13,10 +13,13 @@ namespace raio::cpu {
 namespace {
 
 template <bool Inputs>
-std::size_t shade_items(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem* rays,
+std::size_t shade_items(const gpu::SceneView& view, const gpu::FrameParams& frame, const gpu::RayItem* rays,
                         const gpu::HitItem* hits, std::size_t n, const ShadeTargets& t) {
+  // Copies no store in the loop can alias: the shared formulas read their fields per item.
+  const gpu::FrameParams fp = frame;
+  const gpu::Camera cam = *t.camera;
+  const gpu::SceneView scene = view;
   const std::uint32_t lights = fp.light_count;
-  const gpu::Camera& cam = *t.camera;
   std::size_t next = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::RayItem& ray = rays[i];

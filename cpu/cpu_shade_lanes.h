@@ -162,8 +162,9 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
 }
 
 // raygen_item over P::W pixels at a time: each pixel's place in the image and film (tile_pixel)
-// and (above 1 spp) its jitter come from the one-item code's integer and rng functions lane by
-// lane; the camera ray, the stage's float work, from camera_ray_at on lanes.
+// and (above 1 spp, or with progressive samples) its jitter come from the one-item code's
+// integer and rng functions lane by lane; the camera ray, the stage's float work, from
+// camera_ray_at on lanes.
 void raygen_lanes(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint32_t first, std::size_t n,
                   gpu::RayItem* out) {
   constexpr int W = P::W;
@@ -175,11 +176,10 @@ void raygen_lanes(const gpu::FrameParams& fp, const gpu::Camera& cam, std::uint3
       x[l] = y[l] = 0.5f;
       if (l >= cnt) continue;
       const glm::uvec3 p = gpu::tile_pixel(fp, first + std::uint32_t(i0) + std::uint32_t(l));
-      glm::vec2 off(0.5f, 0.5f);  // sample_offset's pixel centre at 1 spp
-      if (fp.spp > 1u) {
-        std::uint32_t state = gpu::rng_seed(p.y * fp.width + p.x, fp.sample_index, fp.seed);
-        off = gpu::sample_offset(fp.sample_index, fp.spp, state);
-      }
+      // sample_offset's pixel centre at 1 spp without the rng; progressive samples (a time
+      // limit) move at any spp.
+      glm::vec2 off(0.5f, 0.5f);
+      if (fp.spp > 1u || (fp.flags & gpu::RAIO_FLAG_PROGRESSIVE) != 0u) off = gpu::pixel_sample_offset(fp, p.x, p.y);
       x[l] = float(p.x) + off.x;
       y[l] = float(p.y) + off.y;
       film[l] = p.z;

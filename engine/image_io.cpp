@@ -36,11 +36,11 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
   else if (ext == ".exr")
     fmt = ImageFormat::exr;
   else
-    throw Error(where, "unsupported output format '" + ext + "' (use .png or .exr)");
+    throw UsageError(where, "unsupported output format '" + ext + "' (use .png or .exr)");
   for (const auto& a : aovs) {
     if (std::find(kAovNames.begin(), kAovNames.end(), a) == kAovNames.end())
-      throw Error("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
-    if (fmt != ImageFormat::exr) throw Error(where, "AOV channels need an .exr output");
+      throw UsageError("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
+    if (fmt != ImageFormat::exr) throw UsageError(where, "AOV channels need an .exr output");
   }
   check_writable_file(path);
   return fmt;
@@ -67,8 +67,11 @@ struct ImageWriter::State {
   std::uint32_t band_rows = 1;
   std::vector<float> band_f;          // EXR: band_rows x width x channels
   std::vector<unsigned char> band_u;  // PNG
+  OIIO::ImageSpec spec;               // opened on the first pixels, so metadata can come first
+  bool opened = false;
   std::uint64_t next = 0;             // pixels received
   std::uint32_t band_y = 0;           // first row of the band being filled
+  std::uint32_t origin_y = 0;         // the data window's top row (EXR of a crop)
   bool finished = false;
 
   // Unfinished (an exception, a failed render, a throwing constructor): keep nothing on disk.
@@ -113,16 +116,24 @@ struct ImageWriter::State {
     if (primid) p[k++] = a->primid == gpu::RAIO_NO_HIT ? -1.0f : float(a->primid);
   }
 
+  void open() {
+    if (opened) return;
+    opened = true;
+    if (!out->open(temp->path().string(), spec)) fail_oiio("cannot open the image for writing");
+  }
+
   void flush_rows(std::uint32_t rows) {
     const void* data = fmt == ImageFormat::png ? static_cast<const void*>(band_u.data()) : band_f.data();
     const OIIO::TypeDesc type = fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT;
-    if (!out->write_scanlines(int(band_y), int(band_y + rows), 0, type, data)) fail_oiio("write failed");
+    // Scanlines are numbered in the data window's coordinates.
+    const int y = int(origin_y + band_y);
+    if (!out->write_scanlines(y, y + int(rows), 0, type, data)) fail_oiio("write failed");
     band_y += rows;
   }
 };
 
 ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_t height,
-                         const std::vector<std::string>& aovs)
+                         const std::vector<std::string>& aovs, const ImagePlacement& placement)
     : s_(std::make_unique<State>()) {
   State& s = *s_;
   s.path = path;
@@ -143,13 +154,26 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
   if (s.depth) names.push_back("Z");
   if (s.primid) names.push_back("primid");
   s.channels = int(names.size());
-  OIIO::ImageSpec spec(int(width), int(height), s.channels,
-                       s.fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  s.spec = OIIO::ImageSpec(int(width), int(height), s.channels,
+                           s.fmt == ImageFormat::png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  OIIO::ImageSpec& spec = s.spec;
   if (s.fmt == ImageFormat::png) {
     spec.attribute("oiio:ColorSpace", "sRGB");
   } else {
     spec.channelnames = names;
     spec.attribute("oiio:ColorSpace", "Linear");
+    if (placement.full_width) {
+      if (std::uint64_t(placement.x) + width > placement.full_width ||
+          std::uint64_t(placement.y) + height > placement.full_height)
+        throw Error(s.where, "the data window lies outside the display window");
+      spec.x = int(placement.x);
+      spec.y = int(placement.y);
+      spec.full_x = 0;
+      spec.full_y = 0;
+      spec.full_width = int(placement.full_width);
+      spec.full_height = int(placement.full_height);
+      s.origin_y = placement.y;
+    }
   }
   s.band_rows = std::uint32_t(std::clamp<std::size_t>(kBandPixels / std::max<std::uint32_t>(width, 1), 1, height));
   const std::size_t band = std::size_t(s.band_rows) * width * std::size_t(s.channels);
@@ -173,7 +197,24 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
     // A writer without IOProxy support opens the temporary itself; it is ours already.
     ::close(s.temp->release_fd());
   }
-  if (!s.out->open(s.temp->path().string(), spec)) s.fail_oiio("cannot open the image for writing");
+}
+
+void ImageWriter::set_attribute(const std::string& name, const std::string& value) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  s_->spec.attribute(name, value);
+}
+void ImageWriter::set_attribute(const std::string& name, float value) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  s_->spec.attribute(name, value);
+}
+void ImageWriter::set_attribute(const std::string& name, int value) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  s_->spec.attribute(name, value);
+}
+void ImageWriter::set_attribute(const std::string& name, const glm::mat4& m) {
+  if (s_->opened) throw Error(s_->where, "metadata '" + name + "' after the first pixels");
+  // glm is column-major: its 16 floats in memory are Imath's row-vector matrix (p * M).
+  s_->spec.attribute(name, OIIO::TypeMatrix44, &m[0][0]);
 }
 
 ImageWriter::~ImageWriter() = default;
@@ -186,6 +227,7 @@ void ImageWriter::write(std::span<const glm::vec3> radiance, std::span<const gpu
   const std::uint64_t total = std::uint64_t(s.width) * s.height;
   if (s.next + radiance.size() > total) throw Error(s.where, "more pixels than the image holds");
   const std::size_t band_pixels = std::size_t(s.band_rows) * s.width;
+  s.open();
   for (std::size_t i = 0; i < radiance.size(); ++i) {
     const std::size_t at = std::size_t(s.next - std::uint64_t(s.band_y) * s.width);
     s.put(at, radiance[i], s.aov ? &aov[i] : nullptr);
@@ -202,6 +244,7 @@ void ImageWriter::finish() {
   if (s.next != std::uint64_t(s.width) * s.height)
     throw Error(s.where, "the image is incomplete (" + std::to_string(s.next) + " of " +
                              std::to_string(std::uint64_t(s.width) * s.height) + " pixels)");
+  s.open();
   const bool ok = s.out->close();
   const std::string err = ok ? std::string() : s.out->geterror();
   s.out.reset();
@@ -218,8 +261,10 @@ void ImageWriter::finish() {
   s.finished = true;
 }
 
-void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs) {
-  ImageWriter w(path, r.width, r.height, aovs);
+void write_image(const fs::path& path, const RenderResult& r, const std::vector<std::string>& aovs,
+                 std::uint32_t full_width, std::uint32_t full_height) {
+  const ImagePlacement at{r.region.x, r.region.y, full_width, full_height};
+  ImageWriter w(path, r.width, r.height, aovs, at);
   w.write(r.image, aovs.empty() ? std::span<const gpu::AovItem>() : std::span<const gpu::AovItem>(r.aov));
   w.finish();
 }

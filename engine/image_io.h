@@ -25,6 +25,14 @@ void check_writable_file(const std::filesystem::path& path);
 // or AOVs requested for a format that cannot hold them. Run before rendering.
 ImageFormat check_output_path(const std::filesystem::path& path, const std::vector<std::string>& aovs);
 
+// Where an image's pixels lie in a bigger one (a crop of a frame): EXR records it as the data
+// window inside the full display window, so oiiotool and Nuke place the crop; PNG cannot, and
+// holds the crop's pixels alone. full_width 0: the image is the whole frame.
+struct ImagePlacement {
+  std::uint32_t x = 0, y = 0;
+  std::uint32_t full_width = 0, full_height = 0;
+};
+
 // An image written while it renders. Pixels arrive in row-major order from the top, any
 // number at a time (a render tile need not end on a row); each completed band of rows goes to
 // the file. finish() renames the complete file onto path; an ImageWriter destroyed before
@@ -33,11 +41,16 @@ class ImageWriter {
  public:
   // aovs: any of depth, normal, albedo, primid (EXR only; checked by check_output_path).
   ImageWriter(const std::filesystem::path& path, std::uint32_t width, std::uint32_t height,
-              const std::vector<std::string>& aovs);
+              const std::vector<std::string>& aovs, const ImagePlacement& placement = {});
   ~ImageWriter();
   ImageWriter(const ImageWriter&) = delete;
   ImageWriter& operator=(const ImageWriter&) = delete;
 
+  // Metadata of the file (EXR header attributes, PNG text), before the first write().
+  void set_attribute(const std::string& name, const std::string& value);
+  void set_attribute(const std::string& name, float value);
+  void set_attribute(const std::string& name, int value);
+  void set_attribute(const std::string& name, const glm::mat4& m);  // EXR m44f
   // The next radiance.size() pixels; aov holds as many, or is empty when no AOV was asked for.
   void write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov);
   void finish();
@@ -50,8 +63,10 @@ class ImageWriter {
   std::unique_ptr<State> s_;
 };
 
-// The whole image at once (through an ImageWriter).
-void write_image(const std::filesystem::path& path, const RenderResult& result, const std::vector<std::string>& aovs);
+// The whole image at once (through an ImageWriter). A result of a crop (result.region) is
+// placed in a full_width x full_height frame when those are given.
+void write_image(const std::filesystem::path& path, const RenderResult& result, const std::vector<std::string>& aovs,
+                 std::uint32_t full_width = 0, std::uint32_t full_height = 0);
 
 // Linear radiance to an sRGB-encoded 8-bit value (clamped), the same transfer PNG output uses.
 unsigned char linear_to_srgb8(float v);

@@ -8,7 +8,7 @@ add_library(raio_test_support STATIC ${RAIO_TEST_SUPPORT})
 target_include_directories(raio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenImageIO: tests write the texture and environment images they load.
 target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu raio_vulkan raio_scenes GTest::gtest nlohmann_json::nlohmann_json
-  OpenImageIO::OpenImageIO)
+  OpenImageIO::OpenImageIO raio_app_common)
 target_compile_definitions(raio_test_support PUBLIC
   RAIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   RAIO_BINARY_DIR="${CMAKE_BINARY_DIR}"
@@ -42,9 +42,20 @@ endforeach()
 
 add_subdirectory(fuzz)
 
+# The package as someone else's project sees it (tests/consumer/run.sh). Not in sanitizer or
+# fuzzing builds: their static libraries need the instrumented runtime in every consumer.
+if(NOT RAIO_SANITIZE AND NOT RAIO_FUZZ)
+  add_test(NAME consumer_project
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+  set_tests_properties(consumer_project PROPERTIES LABELS consumer TIMEOUT 300)
+endif()
+
 if(RAIO_SANITIZE MATCHES "address|leak")
   # Built without sanitizers: it is preloaded into uninstrumented processes too (xvfb-run, python).
   add_library(raio_keep_loaded SHARED sanitizer/keep_loaded.cpp)
   target_compile_options(raio_keep_loaded PRIVATE -fno-sanitize=all)
   target_link_options(raio_keep_loaded PRIVATE -fno-sanitize=all)
 endif()
+
+add_subdirectory(farm)

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include "support/render_helpers.h"
@@ -25,16 +26,19 @@ int lines(const std::string& s) {
   return n;
 }
 
-// The file's bytes; an EXR's capture date (the one header field that differs between two
-// writes of the same pixels) blanked.
-std::string bytes_of(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  std::string b = s.str();
-  const std::size_t at = b.find("capDate");
-  if (at != std::string::npos) std::fill_n(b.begin() + std::ptrdiff_t(at), std::min<std::size_t>(40, b.size() - at), '-');
-  return b;
+// The file's channels and every pixel's values, as stored (no conversion). The header's
+// other fields differ between two renders of the same pixels: the capture date, and since
+// issue 13 the render time and the devices in the metadata.
+std::string pixels_of(const fs::path& p) {
+  auto in = OIIO::ImageInput::open(p.string());
+  if (!in) return "cannot open " + p.string();
+  const OIIO::ImageSpec& spec = in->spec();
+  std::string out;
+  for (const auto& c : spec.channelnames) out += c + ",";
+  out += spec.format.c_str();
+  std::string px(spec.image_bytes(), '\0');
+  if (!in->read_image(0, 0, 0, spec.nchannels, spec.format, px.data())) return "cannot read " + p.string();
+  return out + "|" + px;
 }
 
 const std::string kFrame = "render paper:f9 --width 96 --height 64 --spp 2 --threads 1 ";
@@ -78,10 +82,10 @@ TEST(CliDevices, HybridFrameIsTheSingleDeviceFrame) {
   auto b = run_raio(kFrame + "--aov depth,normal,albedo,primid --backend cpu,vulkan --validation -o " + both.string() +
                     " --stats " + stats.string());
   ASSERT_EQ(b.exit_code, 0) << b.out;
-  EXPECT_EQ(bytes_of(one), bytes_of(both));
+  EXPECT_EQ(pixels_of(one), pixels_of(both));
   auto c = run_raio(kFrame + "--aov depth,normal,albedo,primid --backend all -q -o " + all.string());
   ASSERT_EQ(c.exit_code, 0) << c.out;
-  EXPECT_EQ(bytes_of(one), bytes_of(all));
+  EXPECT_EQ(pixels_of(one), pixels_of(all));
   // The summary names each device and its share.
   EXPECT_NE(b.out.find("raio: cpu "), std::string::npos) << b.out;
   EXPECT_NE(b.out.find(", vulkan:0 "), std::string::npos) << b.out;
@@ -125,7 +129,7 @@ TEST(CliDevices, AFailingDeviceIsOneWarningAndTheSameImage) {
     EXPECT_EQ(lines(r.out), 1) << fault << "\n" << r.out;
     const std::string device = std::string(fault).substr(0, std::string(fault).find('@'));
     EXPECT_EQ(r.out.rfind("raio: warning: device " + device + " failed during the frame", 0), 0u) << r.out;
-    EXPECT_EQ(bytes_of(one), bytes_of(out)) << fault;
+    EXPECT_EQ(pixels_of(one), pixels_of(out)) << fault;
   }
   fs::remove(out);
   auto r = run_command(std::string("RAIO_INJECT_FAULT=cpu@0,vulkan:0@0 ") + RAIO_EXE + " " + kFrame +

@@ -226,6 +226,7 @@ TEST(CpuShade, RaygenLanes) {
       }
       gpu::Camera cam = make_camera(desc, w, 23);
       for (bool rect : {false, true})
+      for (bool progressive : {false, true})  // a time-limited render's samples (rng.h's R2)
       for (std::uint32_t spp : {1u, 4u})
         for (std::uint32_t sample = 0; sample < spp; ++sample) {
           gpu::FrameParams fp{};
@@ -234,6 +235,7 @@ TEST(CpuShade, RaygenLanes) {
           fp.spp = spp;
           fp.sample_index = sample;
           fp.seed = 7;
+          if (progressive) fp.flags |= gpu::RAIO_FLAG_PROGRESSIVE;
           if (rect) {  // a tile inside the image, into a film wider than the tile
             fp.tile_x = 2;
             fp.tile_y = 3;
@@ -254,7 +256,8 @@ TEST(CpuShade, RaygenLanes) {
               std::size_t differ = 0;
               for (std::size_t i = first; i < n; ++i)
                 differ += std::memcmp(&got[i], &ref[i], sizeof(gpu::RayItem)) != 0;
-              EXPECT_EQ(differ, 0u) << "width " << w << (ortho ? " ortho" : "") << (rect ? " tile" : "") << ", spp " << spp << ", sample "
+              EXPECT_EQ(differ, 0u) << "width " << w << (ortho ? " ortho" : "") << (rect ? " tile" : "")
+                                    << (progressive ? " progressive" : "") << ", spp " << spp << ", sample "
                                     << sample << ", lanes " << lanes << ", first " << first;
             }
         }

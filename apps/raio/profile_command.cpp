@@ -12,6 +12,10 @@
 #include <unistd.h>
 
 #include "backend_choice.h"
+#include "completion.h"
+#include "data_files.h"
+#include "log.h"
+#include "suggest.h"
 #include "cpu/cpu_backend.h"
 #include "engine/error.h"
 #include "engine/temp_file.h"
@@ -34,9 +38,14 @@ std::vector<Engine> engines_for(const ProfileOptions& o) {
   // CLI11 gives "cpu,vulkan" as one value and "cpu vulkan" as two: each value is one
   // configuration's device list.
   std::vector<int> threads = o.threads;
+  // The profiler measures what it is asked to, oversubscribed or not; it only says so.
+  const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+  for (int t : threads)
+    if (t > hw)
+      log_note("--threads " + std::to_string(t) + ": more than the " + std::to_string(hw) +
+               " hardware threads (oversubscribed)");
   if (threads.empty()) {
     threads.push_back(1);
-    const int hw = int(std::thread::hardware_concurrency());
     if (hw > 1) threads.push_back(hw);
   }
   return make_engines(expand_configs(backends, threads), o.device, o.validation, o.balance);
@@ -117,12 +126,8 @@ void write_file(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-// tools/charts.py beside this source tree; __FILE__ is absolute in this project's builds.
-std::filesystem::path charts_script() {
-  const std::filesystem::path p = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "tools" / "charts.py";
-  if (!std::filesystem::exists(p)) throw Error("--chart", "cannot find the chart script " + p.string());
-  return p;
-}
+// tools/charts.py, installed as share/raio/charts.py beside the executable (data_files.h).
+std::filesystem::path charts_script() { return data_file("charts.py", "--chart"); }
 
 std::string quoted(const std::string& s) {
   std::string q = "'";
@@ -145,15 +150,16 @@ void draw_chart(const std::string& chart, const std::string& json_path) {
 void run(ProfileOptions o) {
   const int modes = int(!o.suite.empty()) + int(o.accuracy) + int(o.stability);
   if (modes > 1) throw Error("profile", "choose one of --suite, --accuracy, --stability");
-  if (!o.suite.empty() && o.suite != "paper") throw Error("--suite", "unknown suite '" + o.suite + "' (paper)");
-  if (o.runs < 1) throw Error("--runs", "must be at least 1");
+  if (!o.suite.empty() && o.suite != "paper")
+    throw UsageError("--suite", "unknown suite '" + o.suite + "'" + did_you_mean(o.suite, {"paper"}) + " (paper)");
+  if (o.runs < 1) throw UsageError("--runs", "must be at least 1");
   if (!o.chart.empty()) {
     const auto ext = std::filesystem::path(o.chart).extension().string();
-    if (ext != ".png" && ext != ".svg") throw Error("--chart", o.chart + ": the chart must be .png or .svg");
+    if (ext != ".png" && ext != ".svg") throw UsageError("--chart", o.chart + ": the chart must be .png or .svg");
     charts_script();
   }
   for (std::uint32_t s : o.spp_list)
-    if (s < 1) throw Error("--spp-list", "samples per pixel must be at least 1");
+    if (s < 1) throw UsageError("--spp-list", "samples per pixel must be at least 1");
   // Mode defaults keep each mode well under a minute on two cores; flags still win.
   if (o.accuracy || o.stability) {
     if (!o.width_set) o.settings.width = o.stability ? 64 : 64;
@@ -195,7 +201,7 @@ void add_profile_command(CLI::App& app) {
   auto intersect = std::make_shared<std::string>("watertight");
   auto accel = std::make_shared<std::string>("auto");
   CLI::App* cmd = app.add_subcommand("profile", "Time every stage on every backend; the paper's suite; accuracy; stability");
-  cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str();
+  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9, gen:sphere:N or gen:terrain:N")->capture_default_str());
   cmd->add_option("--backend", o->backends,
                   "Configurations to compare, each a device list rendering one frame together: `--backend cpu "
                   "vulkan cpu,vulkan` is three (default: cpu and any Vulkan device, apart)");
@@ -215,10 +221,10 @@ void add_profile_command(CLI::App& app) {
   cmd->add_option("--seed", o->settings.seed, "Sample seed")->capture_default_str();
   cmd->add_option("--intersect", *intersect, "watertight or mt-epsilon")->capture_default_str();
   cmd->add_option("--accel", *accel, "auto, bvh or list")->capture_default_str();
-  cmd->add_option("--json", o->json, "Write the results as JSON");
-  cmd->add_option("--csv", o->csv, "Write the results as CSV");
-  cmd->add_option("--trace", o->trace, "Write a Chrome trace (chrome://tracing, Perfetto)");
-  cmd->add_option("--chart", o->chart, "Draw a chart (.png or .svg) with tools/charts.py");
+  complete_files(cmd->add_option("--json", o->json, "Write the results as JSON"));
+  complete_files(cmd->add_option("--csv", o->csv, "Write the results as CSV"));
+  complete_files(cmd->add_option("--trace", o->trace, "Write a Chrome trace (chrome://tracing, Perfetto)"));
+  complete_files(cmd->add_option("--chart", o->chart, "Draw a chart (.png or .svg) with tools/charts.py"));
   cmd->add_option("--suite", o->suite, "Run a test suite: paper (F5-F9)");
   cmd->add_option("--baseline", o->baseline, "Configuration the suite's speed-ups are relative to (default: the first)");
   cmd->add_flag("--accuracy", o->accuracy, "Frame time against error from a reference, over spp, method, accel, backend");
@@ -232,14 +238,15 @@ void add_profile_command(CLI::App& app) {
   cmd->add_flag("--stability", o->stability, "Count holes, double hits, acne and drift on known failure cases");
   cmd->add_option("--accumulation-spp", o->accumulation_spp, "--stability: samples of the float accumulation case")
       ->capture_default_str();
-  cmd->add_flag("-q,--quiet", o->quiet, "No table");
+  add_log_options(*cmd);
   cmd->callback([=] {
     ProfileOptions p = *o;
+    p.quiet = !log_enabled(LogLevel::info);
     p.width_set = w->count() > 0;
     p.height_set = h->count() > 0;
     p.runs_set = runs->count() > 0;
-    p.settings.method = parse_intersect_method(*intersect);
-    p.settings.accel = parse_accel(*accel);
+    p.settings.method = parse_choice(*intersect, "--intersect", {"watertight", "mt-epsilon"}, parse_intersect_method);
+    p.settings.accel = parse_choice(*accel, "--accel", {"auto", "bvh", "list"}, parse_accel);
     run(p);
   });
 }

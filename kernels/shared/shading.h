@@ -50,8 +50,11 @@ RAIO_FN lane_vec3 phong_brdf(lane_vec3 kd, lane_vec3 ks, lane_float s, lane_vec3
   if (RAIO_ANY(lobe)) {
     // The paper skips pow() at shininess 1, and so do we: c^1 is c exactly. exact_pow
     // (exact_pow.h), not a driver's pow(), so every device computes the same bits; its lane
-    // form evaluates only lanes with c > 0, the others are selected away.
-    f = RAIO_SELECT(lobe, f + ks * ((s + 2.0f) / (2.0f * RAIO_PI) * RAIO_SELECT(s == 1.0f, c, exact_pow(c, s))), f);
+    // form evaluates only lanes with c > 0, the others are selected away. The lobe's
+    // normalization as a product with a folded constant: a division by a constant is rounded
+    // differently by lavapipe than by the CPU (seen at shininess 1), a product is the same
+    // everywhere.
+    f = RAIO_SELECT(lobe, f + ks * ((s + 2.0f) * (0.5f / RAIO_PI) * RAIO_SELECT(s == 1.0f, c, exact_pow(c, s))), f);
   }
   return f;
 }

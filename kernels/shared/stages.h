@@ -26,14 +26,20 @@ RAIO_FN uvec3 tile_pixel(RAIO_IN(FrameParams) fp, uint local) {
   return uvec3(fp.tile_x + row_col.y, fp.tile_y + row_col.x, fp.film_base + row_col.x * stride + row_col.y);
 }
 
-// raygen: camera ray for tile-local index `local` of the current sample. The sample sequence
-// is keyed by the pixel's place in the image, never by the tile or film it lands in, so any
-// tiling, region or device gives the same rays.
+// The current sample's sub-pixel position in image pixel (x, y). The sample sequence is keyed
+// by the pixel's place in the image, never by the tile or film it lands in, so any tiling,
+// region or device gives the same rays. The CPU's lane form of raygen calls this too.
+RAIO_FN vec2 pixel_sample_offset(RAIO_IN(FrameParams) fp, uint x, uint y) {
+  uint pixel = y * fp.width + x;
+  if ((fp.flags & RAIO_FLAG_PROGRESSIVE) != 0u) return progressive_offset(pixel, fp.sample_index, fp.seed);
+  uint state = rng_seed(pixel, fp.sample_index, fp.seed);
+  return sample_offset(fp.sample_index, fp.spp, state);
+}
+
+// raygen: camera ray for tile-local index `local` of the current sample.
 RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint local) {
   uvec3 p = tile_pixel(fp, local);
-  uint state = rng_seed(p.y * fp.width + p.x, fp.sample_index, fp.seed);
-  vec2 off = sample_offset(fp.sample_index, fp.spp, state);
-  vec2 px = vec2(float(p.x), float(p.y)) + off;
+  vec2 px = vec2(float(p.x), float(p.y)) + pixel_sample_offset(fp, p.x, p.y);
   RayItem r;
   camera_ray(cam, px, r.origin, r.dir);
   r.tmax = RAIO_FAR;
