@@ -1,5 +1,5 @@
 // Lane types for the shading formulas of kernels/shared/shading.h: lane_float, lane_int,
-// lane_bool and lane_vec3 over the ray-lane SIMD policy `P` of the including file (an alias for
+// lane_uint, lane_bool and lane_vec3 over the ray-lane SIMD policy `P` of the including file (an alias for
 // Avx512P or Avx2P, cpu_simd_avx512.h, cpu_simd_avx2.h), each operation the one GLM (and the GLSL
 // kernels, through bindings.glsl) does on one lane: IEEE add/sub/mul/div/sqrt, glm::min(x, y) =
 // y < x ? y : x and glm::max(x, y) = x < y ? y : x (as min_ps(y, x), max_ps(y, x), so NaN and zero
@@ -77,6 +77,17 @@ inline LaneInt operator+(LaneInt a, LaneInt b) { return LaneInt(P::iadd(a.v, b.v
 inline LaneInt raio_select(LaneBool c, LaneInt a, LaneInt b) { return LaneInt(P::iblend(c.m, b.v, a.v)); }
 inline LaneInt floatBitsToInt(LaneFloat a) { return LaneInt(P::castfi(a.v)); }
 inline LaneFloat intBitsToFloat(LaneInt a) { return LaneFloat(P::castif(a.v)); }
+
+// uint lanes: the same 32-bit registers as LaneInt; an add wraps, as uint's does in C++ and GLSL.
+struct LaneUint {
+  P::I v;
+  LaneUint() = default;
+  explicit LaneUint(P::I x) : v(x) {}
+  explicit LaneUint(LaneInt a) : v(a.v) {}  // uint(int): the same bits
+};
+inline LaneUint operator+(LaneUint a, LaneUint b) { return LaneUint(P::iadd(a.v, b.v)); }
+inline LaneUint floatBitsToUint(LaneFloat a) { return LaneUint(P::castfi(a.v)); }
+inline LaneFloat uintBitsToFloat(LaneUint a) { return LaneFloat(P::castif(a.v)); }
 
 struct LaneVec3 {
   LaneFloat x, y, z;

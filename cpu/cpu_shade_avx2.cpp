@@ -43,6 +43,7 @@ namespace lanes {
 
 using lane_float = raio::cpu::LaneFloat;
 using lane_int = raio::cpu::LaneInt;
+using lane_uint = raio::cpu::LaneUint;
 using lane_bool = raio::cpu::LaneBool;
 using lane_vec3 = raio::cpu::LaneVec3;
 #define RAIO_SHADING_LANES

@@ -3,6 +3,7 @@
 // closed forms for the statistics), and bad input giving one error line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using raio::test::line_count;
 using raio::test::run_raio;
 
 namespace {
@@ -24,12 +26,6 @@ namespace {
 json read_json(const fs::path& p) {
   std::ifstream f(p);
   return json::parse(f);
-}
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
 }
 
 // Vulkan is required where the build has it: lavapipe is installed on every machine we test on.
@@ -117,7 +113,7 @@ TEST(Profile, EveryStageOfEveryBackend) {
   // CSV: header, then 3 configs x (4 stages + frame).
   std::ifstream cf(c);
   std::string all((std::istreambuf_iterator<char>(cf)), {});
-  EXPECT_EQ(lines(all), 1 + 3 * 5);
+  EXPECT_EQ(line_count(all), 1 + 3 * 5);
   // Trace: per configuration a track of frames and one per device; per run one frame slice; per
   // tile a tile slice on its device's track with one slice per pass of the graph inside it.
   const json tr = read_json(t);
@@ -171,6 +167,34 @@ TEST(Profile, DeviceListIsOneConfiguration) {
     if (e["ph"] == "M" && e["name"] == "thread_name") tracks.insert(e["args"]["name"]);
   EXPECT_TRUE(tracks.count("cpu-1t+vulkan: cpu")) << tr.dump();
   EXPECT_TRUE(tracks.count("cpu-1t+vulkan: " + both["devices"][1]["name"].get<std::string>()));
+  // On each device's track a slice per tile, and the passes that rendered it inside it; over
+  // the device tracks the tiles of each measured frame cover its pixels once.
+  std::map<int, std::string> track_name;
+  for (const auto& e : tr["traceEvents"])
+    if (e["ph"] == "M" && e["name"] == "thread_name") track_name[e["tid"].get<int>()] = e["args"]["name"];
+  std::map<int, std::vector<std::pair<double, double>>> tiles_on, passes_on;
+  std::map<int, std::uint64_t> frame_pixels;
+  for (const auto& e : tr["traceEvents"]) {
+    if (e["ph"] != "X" || track_name[e["tid"].get<int>()].rfind("cpu-1t+vulkan: ", 0) != 0) continue;
+    const double t0 = e["ts"].get<double>(), t1 = t0 + e["dur"].get<double>();
+    if (e["cat"] == "tile") {
+      tiles_on[e["tid"].get<int>()].push_back({t0, t1});
+      frame_pixels[e["args"]["frame"].get<int>()] += e["args"]["pixels"].get<std::uint64_t>();
+    } else {
+      passes_on[e["tid"].get<int>()].push_back({t0, t1});
+    }
+  }
+  ASSERT_EQ(frame_pixels.size(), 3u);  // --runs 3
+  for (const auto& [frame, px] : frame_pixels) EXPECT_EQ(px, 64u * 48u) << "frame " << frame;
+  for (const auto& [tid, tiles] : tiles_on) {
+    for (const auto& [a, b] : tiles)
+      EXPECT_TRUE(std::any_of(passes_on[tid].begin(), passes_on[tid].end(),
+                              [&](const auto& q) { return q.first >= a - 1.0 && q.second <= b + 1.0; }))
+          << track_name[tid] << " tile at " << a << " us holds no pass";
+    for (const auto& [a, b] : passes_on[tid])
+      EXPECT_TRUE(std::any_of(tiles.begin(), tiles.end(), [&](const auto& q) { return a >= q.first - 1.0 && b <= q.second + 1.0; }))
+          << track_name[tid] << " pass at " << a << " us lies in no tile";
+  }
 }
 
 TEST(Profile, PaperSuiteCoversF5ToF9OnBothBackends) {
@@ -275,7 +299,7 @@ TEST(Profile, BadInputIsOneLineAndNonZero) {
     auto r = run_raio(args);
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_LT(r.exit_code, 128) << "crashed: " << args;
-    EXPECT_EQ(lines(r.out), 1) << args << "\n" << r.out;
+    EXPECT_EQ(line_count(r.out), 1) << args << "\n" << r.out;
     EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
   }
   EXPECT_TRUE(fs::is_empty(dir));

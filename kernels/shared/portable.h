@@ -42,6 +42,7 @@ using namespace glm;
 namespace raio::gpu {
 using lane_float = float;
 using lane_int = int;
+using lane_uint = std::uint32_t;
 using lane_bool = bool;
 using lane_vec3 = glm::vec3;
 template <class T>
@@ -67,6 +68,7 @@ inline bool raio_any(bool c) { return c; }
 #define RAIO_STATIC_ASSERT(c, m)
 #define lane_float float
 #define lane_int int
+#define lane_uint uint
 #define lane_bool bool
 #define lane_vec3 vec3
 #define RAIO_SELECT(c, a, b) ((c) ? (a) : (b))

@@ -31,8 +31,16 @@ RAIO_FN void camera_ray_at(RAIO_IN(Camera) cam, lane_float x, lane_float y, RAIO
 
 // Wachter & Binder's offset of one coordinate (ray_offset.h).
 RAIO_FN lane_float offset_component(lane_float p, lane_float n) {
-  lane_int of_i = lane_int(RAIO_OFFSET_INT_SCALE * n);
-  lane_float p_i = intBitsToFloat(floatBitsToInt(p) + RAIO_SELECT(p < 0.0f, -of_i, of_i));
+  // A normal that is not finite (inf/NaN out of absurd vertex data) moves nothing: converting
+  // it to int would be undefined on the host. The select comes before the conversion, as both
+  // sides of a RAIO_SELECT are computed: int(256 * 0) = 0 where abs(n) <= 2 fails.
+  lane_int of_i = lane_int(RAIO_OFFSET_INT_SCALE * RAIO_SELECT(abs(n) <= 2.0f, n, lane_float(0.0f)));
+  // The ulp step is added to the bits as unsigned: a negative denormal's bits (0x800000xx) plus
+  // a negative step overflow a signed int (undefined on the host, found by fuzzing); that sum
+  // is discarded below for |p| < RAIO_OFFSET_ORIGIN, but it is still computed. Unsigned wraps
+  // in C++ and GLSL alike, to the same bits.
+  lane_uint step = lane_uint(RAIO_SELECT(p < 0.0f, -of_i, of_i));
+  lane_float p_i = uintBitsToFloat(floatBitsToUint(p) + step);
   return RAIO_SELECT(abs(p) < RAIO_OFFSET_ORIGIN, p + RAIO_OFFSET_FLOAT_SCALE * n, p_i);
 }
 
