@@ -83,13 +83,6 @@ endforeach()
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(cpu)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  # cpu_accel_avx2.cpp selects AVX2 with GCC's target pragma, which clang ignores (and then
-  # refuses the AVX2 intrinsics). Clang builds here are the sanitizer and fuzzing builds of
-  # tools/dev.sh, run on CI machines with AVX2; the file is still only called when the CPU
-  # reports AVX2.
-  set_source_files_properties(cpu/cpu_accel_avx2.cpp DIRECTORY cpu PROPERTIES COMPILE_OPTIONS -mavx2)
-endif()
 add_subdirectory(scenes)
 add_subdirectory(apps)
 if(RAIO_BUILD_BENCH)

@@ -1,7 +1,8 @@
-// offset_ray_origin (kernels/shared/ray_offset.h), the secondary-ray origin both backends use:
-// the two regimes of Wachter & Binder's method checked against their definitions in double
-// and in bit arithmetic, and the inputs where the bit step overflows or the normal is not finite
-// (the sanitizer job runs this program: a signed overflow there is a test failure).
+// offset_ray_origin (kernels/shared/shading.h, its constants in ray_offset.h), the secondary-ray
+// origin both backends use: the two regimes of Wachter & Binder's method checked against their
+// definitions in double and in bit arithmetic, and the inputs where the bit step overflows or the
+// normal is not finite (the sanitizer job runs this program: a signed overflow there is a test
+// failure).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -10,7 +11,7 @@
 #include <limits>
 #include <random>
 
-#include "shared/ray_offset.h"
+#include "shared/shading.h"  // offset_ray_origin over lane types (one lane here)
 
 using namespace raio::gpu;
 

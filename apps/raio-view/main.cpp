@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   raio::view::ViewOptions& o = a.o;
   o.backend.backend = "auto";
   a.depth = o.settings.depth;
-  complete_files(app.add_option("scene", o.scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str());
+  complete_files(app.add_option("scene", o.scene, "glTF/GLB file, paper:f8, paper:f9, gen:sphere:N or gen:terrain:N")->capture_default_str());
   complete_files(app.add_option("--config", a.config_path,
                                 "key = value file: width, height, spp, screenshot, fly_speed, key.ACTION"));
   app.add_option("--width", a.width, "Window and image width (default: config, else 640)");

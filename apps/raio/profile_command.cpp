@@ -203,7 +203,7 @@ void add_profile_command(CLI::App& app) {
   auto intersect = std::make_shared<std::string>("watertight");
   auto accel = std::make_shared<std::string>("auto");
   CLI::App* cmd = app.add_subcommand("profile", "Time every stage on every backend; the paper's suite; accuracy; stability");
-  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")->capture_default_str());
+  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9, gen:sphere:N or gen:terrain:N")->capture_default_str());
   cmd->add_option("--backend", o->backends,
                   "Configurations to compare, each a device list rendering one frame together: `--backend cpu "
                   "vulkan cpu,vulkan` is three (default: cpu and any Vulkan device, apart)");

@@ -280,7 +280,7 @@ void run(const RenderOptions& o) {
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a glTF 2.0 scene (or a built-in one) to an image (PNG, EXR, JPEG, TIFF, HDR, ...)");
-  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")
+  complete_files(cmd->add_option("scene", o->scene, "glTF/GLB file, paper:f8, paper:f9, gen:sphere:N or gen:terrain:N")
                      ->capture_default_str());
   complete_files(cmd->add_option("-o,--output", o->output,
                                  "Output image, any format OpenImageIO writes, by extension (.png, .jpg, .tif, .exr, "

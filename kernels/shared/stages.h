@@ -10,6 +10,7 @@
 #include "ray_offset.h"
 #include "rng.h"
 #include "scene_access.h"
+#include "shading.h"
 #include "shading_inputs.h"
 #include "sky.h"
 #include "traverse.h"
@@ -25,16 +26,20 @@ RAIO_FN uvec3 tile_pixel(RAIO_IN(FrameParams) fp, uint local) {
   return uvec3(fp.tile_x + row_col.y, fp.tile_y + row_col.x, fp.film_base + row_col.x * stride + row_col.y);
 }
 
-// raygen: camera ray for tile-local index `local` of the current sample. The sample sequence
-// is keyed by the pixel's place in the image, never by the tile or film it lands in, so any
-// tiling, region or device gives the same rays.
+// The current sample's sub-pixel position in image pixel (x, y). The sample sequence is keyed
+// by the pixel's place in the image, never by the tile or film it lands in, so any tiling,
+// region or device gives the same rays. The CPU's lane form of raygen calls this too.
+RAIO_FN vec2 pixel_sample_offset(RAIO_IN(FrameParams) fp, uint x, uint y) {
+  uint pixel = y * fp.width + x;
+  if ((fp.flags & RAIO_FLAG_PROGRESSIVE) != 0u) return progressive_offset(pixel, fp.sample_index, fp.seed);
+  uint state = rng_seed(pixel, fp.sample_index, fp.seed);
+  return sample_offset(fp.sample_index, fp.spp, state);
+}
+
+// raygen: camera ray for tile-local index `local` of the current sample.
 RAIO_FN RayItem raygen_item(RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, uint local) {
   uvec3 p = tile_pixel(fp, local);
-  uint pixel = p.y * fp.width + p.x;
-  uint state = rng_seed(pixel, fp.sample_index, fp.seed);
-  vec2 off = (fp.flags & RAIO_FLAG_PROGRESSIVE) != 0u ? progressive_offset(pixel, fp.sample_index, fp.seed)
-                                                      : sample_offset(fp.sample_index, fp.spp, state);
-  vec2 px = vec2(float(p.x), float(p.y)) + off;
+  vec2 px = vec2(float(p.x), float(p.y)) + pixel_sample_offset(fp, p.x, p.y);
   RayItem r;
   camera_ray(cam, px, r.origin, r.dir);
   r.tmax = RAIO_FAR;
@@ -48,22 +53,11 @@ RAIO_FN SurfacePoint surface_at(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_
                                 RAIO_IN(HitItem) hit) {
   Triangle tri = RAIO_TRIANGLE(hit.prim);
   SurfacePoint s;
-  float w = 1.0f - hit.u - hit.v;
-  // Barycentric position, not origin + t dir: its error does not grow with the distance the
-  // ray travelled (Wachter & Binder).
-  s.p = tri.v0 * w + tri.v1 * hit.u + tri.v2 * hit.v;
-  vec3 ng = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-  if (dot(ng, ray.dir) > 0.0f) ng = -ng;
-  s.ng = ng;
-  s.ns = ng;
+  s.p = hit_geometry(tri.v0, tri.v1, tri.v2, hit.u, hit.v, ray.dir, s.ng);
+  s.ns = s.ng;
   if ((fp.flags & RAIO_FLAG_HAS_NORMALS) != 0u) {
     TriangleNormals tn = RAIO_NORMALS(tri.id);
-    vec3 ns = tn.n0 * w + tn.n1 * hit.u + tn.n2 * hit.v;
-    float len2 = dot(ns, ns);
-    if (len2 > 0.0f) {
-      ns = ns * inversesqrt(len2);
-      s.ns = (dot(ns, ng) < 0.0f) ? -ns : ns;
-    }
+    s.ns = shading_normal(tn.n0, tn.n1, tn.n2, hit.u, hit.v, s.ng);
   }
   s.material = tri.material;
   s.id = tri.id;
@@ -103,27 +97,11 @@ RAIO_FN ShadowItem shadow_item(RAIO_SCENE_PARAMS RAIO_IN(RayItem) ray, RAIO_IN(S
   ShadowItem sh;
   sh.pixel = ray.pixel;
   sh.pad = 0u;
-  sh.radiance = vec3(0.0f);
-  sh.tmax = 0.0f;
-  sh.origin = s.p;
-  sh.dir = vec3(0.0f, 0.0f, 1.0f);
-  Light l = RAIO_LIGHT(li);
-  vec3 wi;
-  float dist;
-  vec3 e = light_incident(l, s.p, wi, dist);
-  float cos_s = dot(s.ns, wi);
-  if (cos_s <= 0.0f || dot(s.ng, wi) <= 0.0f) return sh;
-  vec3 f = phong_brdf(s.mat, s.ns, wi, -ray.dir);
-  vec3 rad = ray.throughput * f * e * cos_s;
-  // Below 1e-30 counts as nothing: a GPU flushes denormals to zero (lavapipe does), a CPU
-  // keeps them, and a tested-or-not shadow ray would then differ between backends (a metal's
-  // lobe pow(c, 1000) underflows there).
-  if (rad.x <= 1.0e-30f && rad.y <= 1.0e-30f && rad.z <= 1.0e-30f) return sh;
-  sh.origin = offset_ray_origin(s.p, s.ng);
-  sh.dir = wi;
-  // Stop short of a point light by a relative margin: nothing lies behind it that matters.
-  sh.tmax = (l.type == RAIO_LIGHT_DIRECTIONAL) ? RAIO_FAR : dist * 0.9999f;
-  sh.radiance = rad;
+  // One formula for all three backends (shading.h). The merge's GLSL copy of it, spelled out
+  // as early returns, was a workaround for validation hazards whose cause was the Vulkan
+  // backend's stand-in buffers (engine/vulkan/vulkan_backend.cpp, make_pass_sets), not this call.
+  shadow_ray(RAIO_LIGHT(li), s.p, s.ng, s.ns, ray.dir, ray.throughput, s.mat.diffuse, s.mat.specular,
+             s.mat.shininess, sh.origin, sh.dir, sh.tmax, sh.radiance);
   return sh;
 }
 
