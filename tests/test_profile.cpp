@@ -187,13 +187,17 @@ TEST(Profile, DeviceListIsOneConfiguration) {
   ASSERT_EQ(frame_pixels.size(), 3u);  // --runs 3
   for (const auto& [frame, px] : frame_pixels) EXPECT_EQ(px, 64u * 48u) << "frame " << frame;
   for (const auto& [tid, tiles] : tiles_on) {
-    for (const auto& [a, b] : tiles)
-      EXPECT_TRUE(std::any_of(passes_on[tid].begin(), passes_on[tid].end(),
-                              [&](const auto& q) { return q.first >= a - 1.0 && q.second <= b + 1.0; }))
-          << track_name[tid] << " tile at " << a << " us holds no pass";
-    for (const auto& [a, b] : passes_on[tid])
-      EXPECT_TRUE(std::any_of(tiles.begin(), tiles.end(), [&](const auto& q) { return a >= q.first - 1.0 && b <= q.second + 1.0; }))
-          << track_name[tid] << " pass at " << a << " us lies in no tile";
+    // Whether slice `in` lies inside slice `out` (1 us of rounding either side). Pairs, not
+    // structured bindings: clang 14 (the sanitizer job) cannot capture those in a lambda.
+    auto inside = [](const std::pair<double, double>& in, const std::pair<double, double>& out) {
+      return in.first >= out.first - 1.0 && in.second <= out.second + 1.0;
+    };
+    for (const auto& t : tiles)
+      EXPECT_TRUE(std::any_of(passes_on[tid].begin(), passes_on[tid].end(), [&](const auto& q) { return inside(q, t); }))
+          << track_name[tid] << " tile at " << t.first << " us holds no pass";
+    for (const auto& p : passes_on[tid])
+      EXPECT_TRUE(std::any_of(tiles.begin(), tiles.end(), [&](const auto& q) { return inside(p, q); }))
+          << track_name[tid] << " pass at " << p.first << " us lies in no tile";
   }
 }
 
