@@ -7,8 +7,9 @@ file(GLOB RAIO_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/suppor
 add_library(raio_test_support STATIC ${RAIO_TEST_SUPPORT})
 target_include_directories(raio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenImageIO: tests write the texture and environment images they load.
+# raio_profile: test_profile checks its statistics, test_vulkan_cross_backend uses its stability cases.
 target_link_libraries(raio_test_support PUBLIC raio_engine raio_cpu raio_vulkan raio_scenes GTest::gtest nlohmann_json::nlohmann_json
-  OpenImageIO::OpenImageIO raio_app_common)
+  OpenImageIO::OpenImageIO raio_app_common raio_profile)
 target_compile_definitions(raio_test_support PUBLIC
   RAIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   RAIO_BINARY_DIR="${CMAKE_BINARY_DIR}"

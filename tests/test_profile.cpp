@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/error.h"
-#include "engine/profile_stats.h"
+#include "profile_stats.h"
 #include "support/render_helpers.h"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine/stability_cases.h"
+#include "stability_cases.h"
 #include "scenes/scene_source.h"
 #include "support/cross_backend.h"
 
@@ -89,11 +89,11 @@ TEST(VulkanCrossBackend, PaperGraphsF5F6F7) {
   }
 }
 
-// The known failure cases (engine/stability_cases.h: rays through shared edges and vertices,
-// grazing rays, geometry far from the origin, shadow and mirror rays leaving a surface,
-// degenerate and coplanar triangles) through both backends' traversals, with the BVH forced
-// on so the lavapipe-shaped traversal (kernels/lane_traverse.glsl, its own box test and stack)
-// is the one compared, and with the list: the hits must be the CPU's on every pixel.
+// The known failure cases (apps/raio/profile/stability_cases.h: rays through shared edges and
+// vertices, grazing rays, geometry far from the origin, shadow and mirror rays leaving a
+// surface, degenerate and coplanar triangles) through both backends' traversals, with the BVH
+// forced on so the lavapipe-shaped traversal (kernels/lane_traverse.glsl, its own box test and
+// stack) is the one compared, and with the list: the hits must be the CPU's on every pixel.
 TEST(VulkanCrossBackend, StabilityCasesBvhAndList) {
   for (Accel accel : {Accel::bvh, Accel::list}) {
     for (const StabilityCase& sc : stability_cases(48, 4)) {

@@ -1,6 +1,7 @@
+add_subdirectory(profile)
 file(GLOB RAIO_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(raio ${RAIO_APP_SOURCES})
-target_link_libraries(raio PRIVATE raio_app_common raio_engine raio_cpu raio_scenes CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(raio PRIVATE raio_app_common raio_profile raio_engine raio_cpu raio_scenes CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(TARGET raio_vulkan)
   target_link_libraries(raio PRIVATE raio_vulkan)
   target_compile_definitions(raio PRIVATE RAIO_HAS_VULKAN=1)

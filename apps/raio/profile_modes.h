@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/chrome_trace.h"
+#include "chrome_trace.h"
 #include "engine/render_settings.h"
 #include "profile_runner.h"
 

@@ -7,7 +7,7 @@
 #include "backend_choice.h"
 #include "engine/device_list.h"
 #include "engine/error.h"
-#include "engine/profile_stats.h"
+#include "profile_stats.h"
 #include "engine/render_settings.h"
 
 namespace raio::app {

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/backend.h"
-#include "engine/chrome_trace.h"
+#include "chrome_trace.h"
 #include "engine/renderer.h"
 #include "engine/tile_scheduler.h"
 

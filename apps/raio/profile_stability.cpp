@@ -1,9 +1,9 @@
-// --stability: the failure cases of engine/stability_cases.h for each intersection method on
+// --stability: the failure cases of profile/stability_cases.h for each intersection method on
 // each backend configuration (thread count changes no result, so only the first CPU one runs).
 #include <cstdio>
 
 #include "engine/error.h"
-#include "engine/stability_cases.h"
+#include "stability_cases.h"
 #include "profile_modes.h"
 
 namespace raio::app {

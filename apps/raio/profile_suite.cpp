@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "engine/error.h"
-#include "engine/profile_stats.h"
+#include "profile_stats.h"
 #include "profile_modes.h"
 #include "scene_source.h"
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "renderer.h"
-#include "scene.h"
+#include "engine/renderer.h"
+#include "engine/scene.h"
 
 namespace raio {
 

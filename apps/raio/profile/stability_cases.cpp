@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "error.h"
+#include "engine/error.h"
 #include "shared/stages.h"
 #include "shared/triangle_intersect.h"
 

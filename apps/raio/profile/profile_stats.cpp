@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "error.h"
-#include "image_io.h"
+#include "engine/error.h"
+#include "engine/image_io.h"
 
 namespace raio {
 
