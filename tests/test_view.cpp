@@ -181,6 +181,9 @@ TEST(View, BadConfigNamesTheLine) {
       {"key.quit = ESCAPE\nkey.reset = NOPE\n", 2, "unknown key name 'NOPE'"},
       {"screenshot = a.png\nspp 16\n", 2, "expected 'setting = value'"},
       {"spp = 0\n", 1, "'0' is not a whole number in 1..1048576"},
+      // What CLI11's reader would take or skip silently: an INI section, a line under 3 characters.
+      {"width = 320\n[view]\nheight = 200\n", 2, "expected 'setting = value', got '[view]'"},
+      {"spp = 4\nx\n", 2, "expected 'setting = value', got 'x'"},
   };
   int i = 0;
   for (const Bad& c : cases) {

@@ -6,7 +6,10 @@
 #include <cctype>
 #include <charconv>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+
+#include <CLI/CLI.hpp>
 
 #include "engine/error.h"
 #include "engine/render_settings.h"
@@ -51,11 +54,7 @@ constexpr KeyName kNamedKeys[] = {
     {"PAGE_DOWN", GLFW_KEY_PAGE_DOWN},
 };
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
+std::string trim(const std::string& s) { return CLI::detail::trim_copy(s); }
 
 std::string upper(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::toupper(c)); });
@@ -125,19 +124,26 @@ ViewConfig default_config() {
 }
 
 ViewConfig parse_config(const std::string& text, const std::string& name, ViewConfig c) {
+  CLI::ConfigBase format;
+  // No arrays: a value is taken whole (a screenshot path may hold spaces; key lists are split
+  // on ',' below), so every setting is one line and one input.
+  format.arrayBounds('\n', '\n');
   std::istringstream in(text);
-  std::string line;
+  std::map<Action, bool> rebound;
   int number = 0;
-  std::map<Action, bool> rebound;  // an action named in the file loses its default keys
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string where = name + ":" + std::to_string(number);
-    const std::string body = trim(line.substr(0, line.find('#')));
-    if (body.empty()) continue;
-    const auto eq = body.find('=');
-    if (eq == std::string::npos) throw Error(where, "expected 'setting = value', got '" + body + "'");
-    const std::string key = trim(body.substr(0, eq));
-    const std::string value = trim(body.substr(eq + 1));
+  // One line at a time: CLI11 keeps no line numbers, and errors name FILE:LINE.
+  for (std::string line; std::getline(in, line);) {
+    const std::string where = name + ":" + std::to_string(++number);
+    std::istringstream one(line);
+    const std::vector<CLI::ConfigItem> items = format.from_config(one);
+    // Not a setting: a flag-like line without '=', an [section] ("--" closes it), or a line
+    // CLI11 skips for being under 3 characters. Only blank lines and comments are skipped here.
+    if (items.size() != 1 || items[0].name == "--" || line.find('=') == std::string::npos) {
+      const std::string body = trim(line);
+      if (body.empty() || body[0] == '#' || body[0] == ';') continue;
+      throw Error(where, "expected 'setting = value', got '" + body + "'");
+    }
+    const std::string key = items[0].fullname(), value = items[0].inputs.at(0);
     if (value.empty()) throw Error(where, "'" + key + "' has no value");
     if (key == "width") {
       c.width = parse_uint(value, where, 1, kMaxImageSide);
@@ -155,13 +161,11 @@ ViewConfig parse_config(const std::string& text, const std::string& name, ViewCo
       for (const auto& a : kActions)
         if (action == a.name) found = &a;
       if (!found) throw Error(where, "unknown setting '" + key + "' (known: " + known_settings() + ")");
-      if (!rebound[found->action]) {
+      if (!rebound[found->action]) {  // an action named in the file loses its default keys
         std::erase_if(c.keys, [&](const auto& kv) { return kv.second == found->action; });
         rebound[found->action] = true;
       }
-      std::istringstream names(value);
-      std::string k;
-      while (std::getline(names, k, ',')) {
+      for (std::string k : CLI::detail::split(value, ',')) {
         k = trim(k);
         const int code = key_code(k);
         if (code < 0) throw Error(where, "unknown key name '" + k + "' (A-Z, 0-9, F1-F25, ESCAPE, TAB, SPACE, MINUS, EQUAL, KP_ADD, ...)");
@@ -177,9 +181,7 @@ ViewConfig parse_config(const std::string& text, const std::string& name, ViewCo
 ViewConfig read_config(const std::string& path, ViewConfig base) {
   std::ifstream f(path);
   if (!f) throw Error(path, "cannot read the config file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_config(ss.str(), path, std::move(base));
+  return parse_config(std::string(std::istreambuf_iterator<char>(f), {}), path, std::move(base));
 }
 
 }  // namespace raio::view

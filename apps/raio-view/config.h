@@ -1,6 +1,7 @@
 // The paper's ConfigReader: a small `key = value` file for resolution, key bindings and the
-// screenshot path. Every setting has a default, so no file is needed; a bad line is an error
-// naming file:line, never silently ignored.
+// screenshot path, read with CLI11's config reader (comments after '#', quotes removed).
+// Every setting has a default, so no file is needed; a bad line is an error naming file:line,
+// never silently ignored.
 #pragma once
 #include <cstdint>
 #include <map>
