@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include "cpu/cpu_intersect.h"
+#include "cpu/cpu_shade.h"
 #include "engine/pixel_rect.h"
 #include "shared/bindings.h"
 #include "shared/stages.h"
@@ -209,7 +210,7 @@ class CpuBackend final : public Backend {
         return count;
       }
       case Kernel::raygen: {
-        for (std::size_t i = 0; i < count; ++i) rays[i] = gpu::raygen_item(fp, cam, std::uint32_t(first + i));
+        raygen_batch(fp, cam, std::uint32_t(first), count, rays);
         return count;
       }
       case Kernel::queue_args: {
@@ -230,9 +231,7 @@ class CpuBackend final : public Backend {
         return n;
       }
       case Kernel::shade:
-        // The per-hit material evaluation is decided once per pass, not per item.
-        return (fp.flags & gpu::RAIO_FLAG_SHADING_INPUTS) ? shade<true>(g, pid, fp, cam, target, buf, rays, n, counters)
-                                                          : shade<false>(g, pid, fp, cam, target, buf, rays, n, counters);
+        return shade(g, pid, fp, cam, target, buf, rays, n, counters);
       case Kernel::occlude: {
         const gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));
         const std::size_t slots = n * fp.light_count;
@@ -249,14 +248,9 @@ class CpuBackend final : public Backend {
     return 0;
   }
 
-  template <bool Inputs>
-  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& frame, const gpu::Camera& camera,
-                      Target target, BatchBuffers& buf, const gpu::RayItem* rays, std::size_t n,
-                      std::uint32_t* counters) const {
-    // Copies no store in the loop can alias: the shared formulas read their fields per item.
-    const gpu::FrameParams fp = frame;
-    const gpu::Camera cam = camera;
-    const gpu::SceneView scene = view_;
+  std::uint64_t shade(const FrameGraph& g, PassId pid, const gpu::FrameParams& fp, const gpu::Camera& cam, Target target,
+                      BatchBuffers& buf, const gpu::RayItem* rays, std::size_t n, std::uint32_t* counters) const {
+    const gpu::SceneView& scene = view_;
     const PassDecl& p = g.pass(pid);
     const gpu::HitItem* hits = buf.at<gpu::HitItem>(at(g, pid, gpu::RAIO_BIND_HITS));
     gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));
@@ -264,34 +258,14 @@ class CpuBackend final : public Backend {
     const Use* aov_use = g.use_at(pid, gpu::RAIO_BIND_AOV);
     const bool aov = target.aov && aov_use && writes(aov_use->access) && fp.sample_index == 0 &&
                      (fp.flags & gpu::RAIO_FLAG_WRITE_AOV);
-    const std::uint32_t lights = fp.light_count;
-    std::size_t next = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const gpu::RayItem& ray = rays[i];
-      const gpu::HitItem& hit = hits[i];
-      const std::size_t px = ray.pixel;
-      if (hit.prim == gpu::RAIO_NO_HIT) {
-        if (aov && gpu::ray_bounce(ray) == 0) target.aov[px] = gpu::aov_miss();
-        if (fp.flags & gpu::RAIO_FLAG_SKY) target.film[px] += glm::vec4(gpu::shade_miss(scene, cam, ray), 0.0f);
-        for (std::uint32_t l = 0; l < lights; ++l) {
-          gpu::ShadowItem& sh = shadows[i * lights + l];
-          sh.tmax = 0.0f;
-          sh.radiance = glm::vec3(0.0f);
-          sh.pixel = ray.pixel;
-        }
-        continue;
-      }
-      gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
-      if constexpr (Inputs)
-        gpu::apply_shading_inputs(scene, fp.flags, cam, ray, hit, scene.triangles[hit.prim], s);
-      target.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
-      for (std::uint32_t l = 0; l < lights; ++l) shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-      if (aov && gpu::ray_bounce(ray) == 0) target.aov[px] = gpu::aov_item(scene, hit, s);
-      if (out) {
-        gpu::RayItem r2;
-        if (gpu::reflection_item(scene, fp, ray, s, r2)) out[next++] = r2;
-      }
-    }
+    ShadeTargets st;
+    st.film = target.film;
+    st.aov = aov ? target.aov : nullptr;
+    st.shadows = shadows;
+    st.next = out;
+    st.camera = &cam;
+    // 16 or 8 items at a time (cpu_shade.h); one at a time where materials vary per hit.
+    const std::size_t next = shade_batch(scene, fp, rays, hits, n, st);
     // The append: the next bounce's queue count, as the device's atomic counter leaves it.
     if (out && counters) counters[gpu::RAIO_COUNTER_QUEUE + p.bounce + 1] = std::uint32_t(next);
     return n;

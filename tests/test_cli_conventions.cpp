@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cpu/cpu_intersect.h"
 #include "engine/version.h"
 #include "support/gltf_writer.h"
 #include "support/render_helpers.h"
@@ -66,7 +67,9 @@ TEST(CliConventions, VersionNamesBuildCpuAndVulkan) {
     }
     EXPECT_TRUE(has(r.out, "\nbuild: " + raio::build_type() + ", ")) << r.out;
     EXPECT_TRUE(has(r.out, "\ncpu: x86-64")) << r.out;
-    EXPECT_TRUE(std::regex_search(r.out, std::regex("traversal (AVX2|SSE2)"))) << r.out;
+    // The widest path the CPU runs (the backend picks it at run time).
+    const char* path = raio::cpu::cpu_has_avx512() ? "AVX-512" : raio::cpu::cpu_has_avx2() ? "AVX2" : "SSE2";
+    EXPECT_TRUE(has(r.out, std::string("traversal ") + path + " (")) << r.out;
     EXPECT_TRUE(std::regex_search(r.out, std::regex("\nvulkan: loader [0-9]+\\.[0-9]+"))) << r.out;
     // lavapipe is the driver in the test environment: its name and version are printed.
     EXPECT_TRUE(std::regex_search(r.out, std::regex("vulkan device 0: .*, driver .+, Vulkan 1\\.[0-9]+"))) << r.out;

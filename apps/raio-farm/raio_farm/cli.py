@@ -48,7 +48,7 @@ def _seconds(text):
 
 
 def _add_common(p, frames):
-    p.add_argument("scene", help="glTF/GLB file, paper:f8, paper:f9 or gen:sphere:N")
+    p.add_argument("scene", help="glTF/GLB file, paper:f8, paper:f9, gen:sphere:N or gen:terrain:N")
     p.add_argument("-o", "--output", default="out_{camera}.exr" if frames else "raio.png",
                    help="output image, .png or .exr" + (" ('{camera}' becomes the camera index)" if frames else ""))
     p.add_argument("--tile", type=_int_at_least(1), default=256, help="tile side in pixels (default 256)")
