@@ -21,9 +21,9 @@
 #include "cpu/cpu_intersect.h"
 #include "engine/camera_setup.h"
 #include "engine/prepared_scene.h"
-#include "engine/stability_cases.h"
 #include "kernels/shared/stages.h"
 #include "scenes/generated_scenes.h"
+#include "stability_cases.h"
 #include "support/meshes.h"
 
 namespace raio {
