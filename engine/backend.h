@@ -4,6 +4,7 @@
 // tiles' pixels to the host once (resolve). Accumulation over samples never leaves the device.
 // The CPU (cpu/) and Vulkan (engine/vulkan/) backends implement it.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -29,6 +30,21 @@ struct PassTime {
   std::uint64_t items = 0;  // rays (or pixels) the pass processed; occlude: shadow rays tested
   std::uint64_t bytes = 0;  // bytes read and written in wavefront buffers
 };
+
+// Sums `add` into `into` pass by pass, matched by name; passes new to `into` keep their
+// (graph) order at its end.
+inline void add_pass_times(std::vector<PassTime>& into, const std::vector<PassTime>& add) {
+  for (const PassTime& p : add) {
+    auto it = std::find_if(into.begin(), into.end(), [&](const PassTime& q) { return q.pass == p.pass; });
+    if (it == into.end()) {
+      into.push_back(p);
+      continue;
+    }
+    it->ms += p.ms;
+    it->items += p.items;
+    it->bytes += p.bytes;
+  }
+}
 
 // How big a tile a device takes. The scheduler alone turns these into tile sizes.
 struct TileLimits {

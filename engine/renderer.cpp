@@ -132,19 +132,6 @@ std::uint32_t bounce_of(const std::string& pass) {
   return std::uint32_t(std::stoul(pass.substr(dot + 1)));
 }
 
-void add_passes(std::vector<PassTime>& into, const std::vector<PassTime>& add) {
-  for (const PassTime& p : add) {
-    auto it = std::find_if(into.begin(), into.end(), [&](const PassTime& q) { return q.pass == p.pass; });
-    if (it == into.end()) {
-      into.push_back(p);
-      continue;
-    }
-    it->ms += p.ms;
-    it->items += p.items;
-    it->bytes += p.bytes;
-  }
-}
-
 // Rows of `region` in bands whose films every device can hold.
 std::vector<PixelRect> bands_of(const PixelRect& region, std::size_t max_pixels) {
   if (region.pixels() <= max_pixels) return {region};
@@ -181,7 +168,7 @@ FrameStats frame_stats(const std::vector<RenderRun>& runs, std::size_t region_pi
       ds.idle_ms += r.idle_ms;
       ds.transfers.to_host += r.transfers.to_host;
       ds.transfers.to_device += r.transfers.to_device;
-      add_passes(ds.passes, r.passes);
+      add_pass_times(ds.passes, r.passes);
       ds.log.insert(ds.log.end(), r.log.begin(), r.log.end());
       ds.failed = ds.failed || r.failed;
       if (!r.error.empty()) ds.error = r.error;
@@ -189,7 +176,7 @@ FrameStats frame_stats(const std::vector<RenderRun>& runs, std::size_t region_pi
   }
   for (DeviceStats& ds : st.devices) {
     ds.stages = stages_of(ds.passes);
-    add_passes(st.passes, ds.passes);
+    add_pass_times(st.passes, ds.passes);
     st.bytes_host_device += ds.transfers.total();
     st.backend += (st.backend.empty() ? "" : "+") + ds.name;
     st.device += (st.device.empty() ? "" : "; ") + ds.device;

@@ -28,20 +28,6 @@ std::string what_of(std::exception_ptr e) {
   }
 }
 
-// Sums a call's pass times into the device's per-pass record (passes keep graph order).
-void add_passes(std::vector<PassTime>& into, const std::vector<PassTime>& add) {
-  for (const PassTime& p : add) {
-    auto it = std::find_if(into.begin(), into.end(), [&](const PassTime& q) { return q.pass == p.pass; });
-    if (it == into.end()) {
-      into.push_back(p);
-      continue;
-    }
-    it->ms += p.ms;
-    it->items += p.items;
-    it->bytes += p.bytes;
-  }
-}
-
 }  // namespace
 
 const char* balance_name(Balance b) { return b == Balance::slabs ? "slabs" : "guided"; }
@@ -368,7 +354,7 @@ class TileScheduler::Run {
       DeviceRun& rep = out_.devices[d];
       ++rep.tiles;
       rep.pixels += t.pixels();
-      add_passes(rep.passes, times);
+      add_pass_times(rep.passes, times);
       rep.log.push_back({t, first_, samples_, 0.0, 0.0, std::move(times)});
     }
     for (std::size_t k = 0; k < devices.size(); ++k) {
@@ -428,7 +414,7 @@ class TileScheduler::Run {
         ++rep.tiles;
         rep.pixels += t.pixels();
         rep.busy_ms += ms;
-        add_passes(rep.passes, times);
+        add_pass_times(rep.passes, times);
         rep.log.push_back({t, first_, samples_, ms_between(start_, t0), ms, std::move(times)});
         continue;
       }

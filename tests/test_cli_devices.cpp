@@ -15,16 +15,11 @@
 #include "support/render_helpers.h"
 
 namespace fs = std::filesystem;
+using raio::test::line_count;
 using raio::test::run_command;
 using raio::test::run_raio;
 
 namespace {
-
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
 
 // The file's channels and every pixel's values, as stored (no conversion). The header's
 // other fields differ between two renders of the same pixels: the capture date, and since
@@ -66,7 +61,7 @@ TEST(CliDevices, EveryBadListItemIsOneLine) {
     auto r = run_raio(kFrame + "--backend " + list + " -o " + out.string());
     EXPECT_NE(r.exit_code, 0) << list;
     EXPECT_LT(r.exit_code, 128) << "crashed: " << list;
-    EXPECT_EQ(lines(r.out), 1) << list << "\n" << r.out;
+    EXPECT_EQ(line_count(r.out), 1) << list << "\n" << r.out;
     EXPECT_EQ(r.out.rfind("raio: error: --backend: ", 0), 0u) << r.out;
     EXPECT_NE(r.out.find(what), std::string::npos) << list << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << list;
@@ -126,7 +121,7 @@ TEST(CliDevices, AFailingDeviceIsOneWarningAndTheSameImage) {
     auto r = run_command(std::string("RAIO_INJECT_FAULT=") + fault + " " + RAIO_EXE + " " + kFrame +
                          "--backend cpu,vulkan -q -o " + out.string());
     EXPECT_EQ(r.exit_code, 0) << fault << "\n" << r.out;
-    EXPECT_EQ(lines(r.out), 1) << fault << "\n" << r.out;
+    EXPECT_EQ(line_count(r.out), 1) << fault << "\n" << r.out;
     const std::string device = std::string(fault).substr(0, std::string(fault).find('@'));
     EXPECT_EQ(r.out.rfind("raio: warning: device " + device + " failed during the frame", 0), 0u) << r.out;
     EXPECT_EQ(pixels_of(one), pixels_of(out)) << fault;
@@ -135,12 +130,12 @@ TEST(CliDevices, AFailingDeviceIsOneWarningAndTheSameImage) {
   auto r = run_command(std::string("RAIO_INJECT_FAULT=cpu@0,vulkan:0@0 ") + RAIO_EXE + " " + kFrame +
                        "--backend cpu,vulkan -q -o " + out.string());
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_EQ(lines(r.out), 1) << r.out;
+  EXPECT_EQ(line_count(r.out), 1) << r.out;
   EXPECT_EQ(r.out.rfind("raio: error: render: every device failed", 0), 0u) << r.out;
   EXPECT_FALSE(fs::exists(out));
   auto bad = run_command(std::string("RAIO_INJECT_FAULT=nonsense ") + RAIO_EXE + " " + kFrame + "--backend cpu -o " +
                          out.string());
   EXPECT_NE(bad.exit_code, 0);
-  EXPECT_EQ(lines(bad.out), 1) << bad.out;
+  EXPECT_EQ(line_count(bad.out), 1) << bad.out;
   EXPECT_FALSE(fs::exists(out));
 }
