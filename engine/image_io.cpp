@@ -30,7 +30,7 @@ std::string lower_ext(const fs::path& p) {
 // written whole as tiles, a 37x23 image reads back as other pixels, so it gets no buffered
 // fallback either. Every other writer takes scanlines in bands (tests/test_image_formats.cpp
 // writes each one in bands and whole and compares), so no format needs the image buffered
-// here; WebP, GIF, HEIF, ICO and JPEG 2000 buffer it inside OpenImageIO (they encode at close).
+// here; WebP, GIF, ICO and JPEG 2000 buffer it inside OpenImageIO (they encode at close).
 struct Refused {
   const char* name;
   const char* why;
@@ -40,6 +40,9 @@ constexpr Refused kRefused[] = {
     {"term", "OpenImageIO's term format draws on the terminal, it writes no file"},
     {"zfile", "a Zfile holds one depth channel, not a colour image"},
     {"iff", "OpenImageIO's IFF writer does not read back what it was given (small images come back wrong)"},
+    // AddressSanitizer: 2.4.7's HeifOutput::write_scanline reads a scanline past the end of
+    // the rows it is handed (a heap overflow in every HEIF write, found by the sanitizer job).
+    {"heif", "OpenImageIO's HEIF writer reads past the pixels it is given"},
 };
 
 // The name users know a format by, for messages.

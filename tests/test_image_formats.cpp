@@ -177,7 +177,7 @@ TEST(ImageFormats, DisplayFormatsHoldTheSrgbCodes) {
 TEST(ImageFormats, LossyAndPaletteFormatsAreNearTheSrgbCodes) {
   const auto dir = test::temp_dir("formats-lossy");
   const RenderResult r = blocks(128, 64);
-  for (const char* ext : {".jpg", ".webp", ".gif", ".ico", ".heic"}) {
+  for (const char* ext : {".jpg", ".webp", ".gif", ".ico"}) {
     const fs::path p = dir / (std::string("img") + ext);
     EXPECT_FALSE(check_output_path(p, {}).linear) << ext;
     write_image(p, r, {});
@@ -341,7 +341,7 @@ TEST(ImageFormats, EveryWritableFormatStreamsInBandsOrIsRefused) {
     EXPECT_TRUE(a.px == b.px) << name << ": bands differ from the whole image";
   }
   std::sort(refused.begin(), refused.end());
-  EXPECT_EQ(refused, (std::vector<std::string>{"iff", "null", "term", "zfile"}));
+  EXPECT_EQ(refused, (std::vector<std::string>{"heif", "iff", "null", "term", "zfile"}));
   for (const char* must : {"png", "jpeg", "tiff", "pnm", "bmp", "targa", "openexr", "hdr", "webp"})
     EXPECT_NE(std::find(accepted.begin(), accepted.end(), must), accepted.end()) << must;
   // Nothing but the finished files: no temporary stayed behind.

@@ -33,7 +33,7 @@ const char* const kOutputFormatsHelp =
     "    .tif with --bit-depth 32        float\n"
     "  Refused before rendering: --bit-depth 16 where a format holds 8, --bit-depth on .exr/.hdr,\n"
     "  --exr-type on anything but .exr, --aov on anything but .exr, extensions OpenImageIO cannot\n"
-    "  write (and .pgm/.pbm, .iff, .zfile). Every format but EXR holds a crop's pixels alone.\n";
+    "  write (and .pgm/.pbm, .iff, .heic, .zfile). Every format but EXR holds a crop's pixels alone.\n";
 
 FrameOutput::FrameOutput(std::filesystem::path path, ImageFormat format, const PixelRect& region,
                          std::uint32_t full_width, std::uint32_t full_height, std::vector<std::string> aovs,
