@@ -1,18 +1,9 @@
-"""Each run's temporary folders carry its process id: two checkouts may test at once on one
-machine, and pytest's shared numbered folders would let one run's clean-up meet the other's."""
+"""Each run's temporary folders carry its process id (tests/support/pytest_basetemp.py)."""
 
 import os
-import shutil
-import tempfile
+import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from pytest_basetemp import per_process_basetemp  # noqa: E402
 
-def pytest_configure(config):
-    if config.option.basetemp is None:
-        config.option.basetemp = os.path.join(tempfile.gettempdir(), f"raio-python-tests-{os.getpid()}")
-        config.raio_own_basetemp = True
-
-
-def pytest_sessionfinish(session, exitstatus):
-    # A failed run keeps its folders to be looked at.
-    if exitstatus == 0 and getattr(session.config, "raio_own_basetemp", False):
-        shutil.rmtree(session.config.option.basetemp, ignore_errors=True)
+pytest_configure, pytest_sessionfinish = per_process_basetemp("raio-python-tests")
