@@ -274,7 +274,9 @@ class CpuBackend final : public Backend {
   int threads_;
   std::size_t batch_;
   tbb::task_arena arena_;
-  tbb::enumerable_thread_specific<BatchBuffers> buffers_;  // kept: a batch's queues are ~250 KiB
+  // std::allocator: TBB's default puts the elements in tbbmalloc pools LeakSanitizer does not scan,
+  // so their vectors looked leaked (fuzzing, per-input leak check).
+  tbb::enumerable_thread_specific<BatchBuffers, std::allocator<BatchBuffers>> buffers_;  // kept: a batch's queues are ~250 KiB
   FrameSetup setup_;
   Target target_;
   PreparedScene scene_;
