@@ -16,10 +16,24 @@ target_compile_definitions(raio_test_support PUBLIC
   RAIO_EXE="$<TARGET_FILE:raio>")
 
 file(GLOB RAIO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One precompiled header for every test program, compiled once: GoogleTest and the headers most
+# of them read were the largest part of each test's compile, and the test programs the largest
+# part of a from-scratch build (CI builds twice from scratch).
+set(pch_owner "")
 foreach(src ${RAIO_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE raio_test_support GTest::gtest_main)
+  # One source: a unity build would gain nothing, and GCC warns (-Wsubobject-linkage) about test
+  # fixtures in anonymous namespaces once the file is included from a generated one.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
+  if(pch_owner STREQUAL "")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <algorithm> <cmath> <cstring> <filesystem>
+                              <fstream> <random> <string> <vector> support/render_helpers.h)
+    set(pch_owner ${name})
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  endif()
   add_dependencies(${name} raio)
   if(TARGET raio-view)
     add_dependencies(${name} raio-view)  # test_view runs the preview binary

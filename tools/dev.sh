@@ -38,10 +38,14 @@ JOBS=${JOBS:-$(nproc)}
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 
+# Unity builds: both builds are from scratch on CI, where compiling the same headers in each of
+# ~100 files was most of their time (targets that cannot be unified opt out in their CMakeLists).
+UNITY=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16)
+
 build() {
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRAIO_WERROR=$werror "${LAUNCHER[@]}" >/dev/null
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRAIO_WERROR=$werror "${UNITY[@]}" "${LAUNCHER[@]}" >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS" "$@"
 }
 
@@ -51,7 +55,7 @@ build() {
 # Embree benchmark: no test runs it.
 build_sanitized() {
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 \
-    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 "${LAUNCHER[@]}" \
+    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 "${UNITY[@]}" "${LAUNCHER[@]}" \
     -DRAIO_SANITIZE=address,undefined -DRAIO_FUZZ=ON -DRAIO_BUILD_BENCH=OFF >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS" "$@"
 }

@@ -8,6 +8,8 @@ endif()
 
 file(GLOB RAIO_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(raio-view ${RAIO_VIEW_SOURCES})
+# Unity builds (CI): presenter.cpp must see GLFW_INCLUDE_VULKAN before GLFW's header is first read.
+set_source_files_properties(presenter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(raio-view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raio-view PRIVATE raio_app_common raio_engine raio_cpu raio_vulkan raio_scenes glfw CLI11::CLI11)
 target_compile_definitions(raio-view PRIVATE RAIO_HAS_VULKAN=1 RAIO_VERSION="${PROJECT_VERSION}")
