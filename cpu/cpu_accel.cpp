@@ -46,11 +46,20 @@ struct SseV {
 
 namespace raio::cpu {
 namespace {
-// The wide kernels know neither the paper's MT-epsilon test nor hit filters (alpha cut-outs,
-// back-face culling): such frames take the shared traversal, exactly what the GLSL kernels run.
+// The wide kernels know not the paper's MT-epsilon test: such frames take the shared traversal,
+// exactly what the GLSL kernels run.
 bool shared_only(const CpuAccel& accel, const gpu::FrameParams& fp) {
-  return !accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u ||
-         (fp.flags & (gpu::RAIO_FLAG_MT_EPSILON | gpu::RAIO_FLAG_HIT_FILTER)) != 0u;
+  return !accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u || (fp.flags & gpu::RAIO_FLAG_MT_EPSILON) != 0u;
+}
+
+// Hits are filtered where the shared traversal filters them: in frames with RAIO_FLAG_HIT_FILTER,
+// on the triangles whose flags ask for it.
+template <int W>
+HitFilter filter_of(const AccelW<W>& a, const gpu::FrameParams& fp) {
+  HitFilter f;
+  if ((fp.flags & gpu::RAIO_FLAG_HIT_FILTER) != 0u && !a.filters.empty()) f.groups = a.filters.data();
+  f.flags = fp.flags;
+  return f;
 }
 }  // namespace
 
@@ -59,11 +68,11 @@ void intersect_batch(const CpuAccel& accel, const gpu::SceneView& scene, const g
   if (shared_only(accel, fp))
     intersect_batch(scene, fp, rays, hits, n);
   else if (accel.data->width == 16)
-    intersect_batch_avx512(accel.data->a8, scene, rays, hits, n);
+    intersect_batch_avx512(accel.data->a8, scene, filter_of(accel.data->a8, fp), rays, hits, n);
   else if (accel.data->width == 8)
-    intersect_batch_avx2(accel.data->a8, scene, rays, hits, n);
+    intersect_batch_avx2(accel.data->a8, scene, filter_of(accel.data->a8, fp), rays, hits, n);
   else
-    kernels::closest_batch<SseV>(accel.data->a4, scene, rays, hits, n);
+    kernels::closest_batch<SseV>(accel.data->a4, scene, filter_of(accel.data->a4, fp), rays, hits, n);
 }
 
 std::size_t occluded_batch(const CpuAccel& accel, const gpu::SceneView& scene, const gpu::FrameParams& fp,
@@ -72,11 +81,11 @@ std::size_t occluded_batch(const CpuAccel& accel, const gpu::SceneView& scene, c
     return occluded_batch(scene, fp, shadows, occluded, n);
   const std::size_t stride = fp.light_count;
   if (accel.data->width == 16)
-    occluded_batch_avx512(accel.data->a8, scene, shadows, occluded, n, stride);
+    occluded_batch_avx512(accel.data->a8, scene, filter_of(accel.data->a8, fp), shadows, occluded, n, stride);
   else if (accel.data->width == 8)
-    occluded_batch_avx2(accel.data->a8, scene, shadows, occluded, n, stride);
+    occluded_batch_avx2(accel.data->a8, scene, filter_of(accel.data->a8, fp), shadows, occluded, n, stride);
   else
-    kernels::any_batch<SseV>(accel.data->a4, scene, shadows, occluded, n);
+    kernels::any_batch<SseV>(accel.data->a4, scene, filter_of(accel.data->a4, fp), shadows, occluded, n);
   std::size_t tested = 0;
   for (std::size_t i = 0; i < n; ++i) tested += shadows[i].tmax > 0.0f;
   return tested;

@@ -39,14 +39,14 @@ namespace {
 
 namespace raio::cpu {
 
-void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
-                          gpu::HitItem* hits, std::size_t n) {
-  packet::closest_packets<Avx2P, Avx2V>(a, scene, rays, hits, n);
+void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const HitFilter& f,
+                          const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n) {
+  packet::closest_packets<Avx2P, Avx2V>(a, scene, f, rays, hits, n);
 }
 
-void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                         std::uint8_t* occluded, std::size_t n, std::size_t stride) {
-  packet::any_packets<Avx2P, Avx2V>(a, scene, shadows, occluded, n, stride);
+void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const HitFilter& f,
+                         const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n, std::size_t stride) {
+  packet::any_packets<Avx2P, Avx2V>(a, scene, f, shadows, occluded, n, stride);
 }
 
 }  // namespace raio::cpu

@@ -1,8 +1,9 @@
 // Builds the CPU layout (cpu_accel_layout.h) from the binary BVH: W-wide nodes made by opening
 // the largest interior child until W children are reached (the biggest box is the one most
-// rays enter), and leaves copied into SoA triangle groups of W. A serial walk decides the shape
-// (which binary nodes become wide nodes and leaves, in depth-first order); the boxes and the
-// triangle copies, most of the work, are then filled in parallel.
+// rays enter), and leaves copied into SoA triangle groups of W (with their triangles' hit-filter
+// bits beside them). A serial walk decides the shape (which binary nodes become wide nodes and
+// leaves, in depth-first order); the boxes and the triangle copies, most of the work, are then
+// filled in parallel.
 #include <algorithm>
 
 #include <tbb/blocked_range.h>
@@ -97,8 +98,9 @@ struct Collapser {
 
   // Fills the nodes' boxes and the leaves' triangle groups, in parallel: every slot's place was
   // fixed by the walk, so the layout is the serial one for any thread count.
-  void fill() {
+  void fill(bool filtered) {
     out.groups.resize(groups);
+    if (filtered) out.filters.assign(groups, GroupFilter{});
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, plans.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         const Plan& pl = plans[i];
@@ -122,6 +124,11 @@ struct Collapser {
           for (std::uint32_t k = 0; k < W; ++k) {
             const gpu::Triangle& t = tris[lp.first + std::min(j + k, lp.count - 1)];
             g.prim[k] = j + k < lp.count ? lp.first + j + k : kNoPrim;
+            if (filtered && j + k < lp.count) {
+              GroupFilter& f = out.filters[lp.group + j / W];
+              if (t.flags & gpu::RAIO_TRI_CULL_BACK) f.cull |= std::uint8_t(1u << k);
+              if (t.flags & gpu::RAIO_TRI_ALPHA_MASK) f.alpha |= std::uint8_t(1u << k);
+            }
             for (int a = 0; a < 3; ++a) {
               g.v[a][k] = t.v0[a];
               g.v[3 + a][k] = t.v1[a];
@@ -144,7 +151,10 @@ void collapse(const PreparedScene& scene, std::uint32_t merge_leaf, AccelW<W>& o
   c.plans.reserve(nb / W + 1);
   c.leaves.reserve(nb / 2 + 1);
   c.node(0);
-  c.fill();
+  const bool filtered = std::any_of(scene.triangles.begin(), scene.triangles.end(), [](const gpu::Triangle& t) {
+    return (t.flags & (gpu::RAIO_TRI_CULL_BACK | gpu::RAIO_TRI_ALPHA_MASK)) != 0u;
+  });
+  c.fill(filtered);
 }
 
 }  // namespace
@@ -152,7 +162,8 @@ void collapse(const PreparedScene& scene, std::uint32_t merge_leaf, AccelW<W>& o
 std::size_t CpuAccel::bytes() const {
   if (!data) return 0;
   return data->a4.nodes.size() * sizeof(NodeW<4>) + data->a4.groups.size() * sizeof(TriW<4>) +
-         data->a8.nodes.size() * sizeof(NodeW<8>) + data->a8.groups.size() * sizeof(TriW<8>);
+         data->a8.nodes.size() * sizeof(NodeW<8>) + data->a8.groups.size() * sizeof(TriW<8>) +
+         (data->a4.filters.size() + data->a8.filters.size()) * sizeof(GroupFilter);
 }
 
 int CpuAccel::width() const { return data ? data->width : 0; }

@@ -20,7 +20,14 @@
 // - within a leaf, lanes are accepted in list order with list_closest's bound: the SIMD test
 //   runs against the bound at the start of the group, and each candidate lane is re-checked
 //   against the bound as lowered by the lanes before it; hit_in_box runs lane-wise (same
-//   operations, in_box_w) and ties go through the shared closer_hit.
+//   operations, in_box_w) and ties go through the shared closer_hit;
+// - a hit on a filtered triangle (GroupFilter: a single-sided back, an alpha cut-out) counts
+//   only if the shared hit_counts says so, called with the scene's own Triangle, the ray's
+//   direction and the lane's u and v (the values the shared code computes), after the same
+//   checks list_closest makes first (closer_hit) or none (list_any), and culling for closest-hit
+//   queries only. hit_counts depends on the ray and the triangle alone, so the filtered hits
+//   are the shared code's, and so is the smallest of them; a lowered bound is always an
+//   accepted hit's, as there.
 #pragma once
 #include "cpu_accel_layout.h"
 #include "kernels/shared/traverse.h"
@@ -159,10 +166,16 @@ inline int intersect_w(const TriW<V::W>& g, const Ray<V>& r, float tmax, Hits<V:
   return hit & in_box_w<V>(g, r, t);
 }
 
-// list_closest over a leaf's triangles, in their list order.
+// The filter bits of the leaf whose groups start at g (null where no hit is filtered).
+template <int W>
+inline const GroupFilter* leaf_filter(const AccelW<W>& d, const HitFilter& f, const TriW<W>* g) {
+  return f.groups ? f.groups + (g - d.groups.data()) : nullptr;
+}
+
+// list_closest over a leaf's triangles, in their list order; gf: the leaf's filter bits.
 template <class V>
 inline void leaf_closest(const gpu::SceneView& scene, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
-                         gpu::HitItem& hit) {
+                         gpu::HitItem& hit, const GroupFilter* gf = nullptr, std::uint32_t flags = 0) {
   for (std::uint32_t j = 0; j < ng; ++j) {
     Hits<V::W> h;
     int mask = intersect_w<V>(g[j], r, hit.t * gpu::RAIO_T_MARGIN, h);
@@ -173,6 +186,9 @@ inline void leaf_closest(const gpu::SceneView& scene, const TriW<V::W>* g, std::
       if (h.ts[k] >= tmax * h.ds[k] || !(h.t[k] < tmax)) continue;
       std::uint32_t i = g[j].prim[k];
       if (!gpu::closer_hit(scene, h.t[k], i, hit)) continue;
+      if (gf && ((gf[j].cull | gf[j].alpha) >> k & 1u) &&
+          !gpu::hit_counts(scene, flags, scene.triangles[i], r.dir, h.u[k], h.v[k], true))
+        continue;
       hit.t = h.t[k];
       hit.u = h.u[k];
       hit.v = h.v[k];
@@ -181,13 +197,21 @@ inline void leaf_closest(const gpu::SceneView& scene, const TriW<V::W>* g, std::
   }
 }
 
-// list_any over a leaf's triangles.
+// list_any over a leaf's triangles: any hit that is not an alpha cut-out's (shadow rays see
+// the backs of single-sided triangles).
 template <class V>
-inline bool leaf_any(const gpu::SceneView&, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
-                     float tmax) {
+inline bool leaf_any(const gpu::SceneView& scene, const TriW<V::W>* g, std::uint32_t ng, const Ray<V>& r,
+                     float tmax, const GroupFilter* gf = nullptr, std::uint32_t flags = 0) {
   for (std::uint32_t j = 0; j < ng; ++j) {
     Hits<V::W> h;
-    if (intersect_w<V>(g[j], r, tmax, h)) return true;
+    int mask = intersect_w<V>(g[j], r, tmax, h);
+    if (!mask) continue;
+    const int masked = gf ? mask & gf[j].alpha : 0;
+    if (mask & ~masked) return true;
+    for (int m = masked; m; m &= m - 1) {
+      int k = __builtin_ctz(unsigned(m));
+      if (gpu::hit_counts(scene, flags, scene.triangles[g[j].prim[k]], r.dir, h.u[k], h.v[k], false)) return true;
+    }
   }
   return false;
 }
@@ -264,8 +288,8 @@ inline bool traverse(const AccelW<V::W>& d, const Ray<V>& r, Tmax tmax_of, Leaf 
 // here, since the wide root's children lie inside that box and a ray that misses it misses
 // them too (the slab test is monotone in the box).
 template <class V>
-inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::RayItem* rays,
-                          gpu::HitItem* hits, std::size_t n) {
+inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const HitFilter& f,
+                          const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::RayItem& ray = rays[i];
     gpu::HitItem hit{ray.tmax, 0.0f, 0.0f, gpu::RAIO_NO_HIT};
@@ -274,7 +298,7 @@ inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, co
     traverse<V>(
           d, r, [&] { return hit.t * gpu::RAIO_T_MARGIN; },
           [&](const TriW<V::W>* g, std::uint32_t ng) {
-            leaf_closest<V>(scene, g, ng, r, hit);
+            leaf_closest<V>(scene, g, ng, r, hit, leaf_filter(d, f, g), f.flags);
             return false;
           });
     hits[i] = hit;
@@ -282,8 +306,8 @@ inline void closest_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, co
 }
 
 template <class V>
-inline void any_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                      std::uint8_t* occluded, std::size_t n) {
+inline void any_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const HitFilter& f,
+                      const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const gpu::ShadowItem& s = shadows[i];
     occluded[i] = 0;
@@ -294,7 +318,7 @@ inline void any_batch(const AccelW<V::W>& d, const gpu::SceneView& scene, const 
     traverse<V>(
         d, r, [&] { return tmax; },
         [&](const TriW<V::W>* g, std::uint32_t ng) {
-          if (!leaf_any<V>(scene, g, ng, r, s.tmax)) return false;
+          if (!leaf_any<V>(scene, g, ng, r, s.tmax, leaf_filter(d, f, g), f.flags)) return false;
           occluded[i] = 1;
           return true;
         });

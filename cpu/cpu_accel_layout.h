@@ -34,10 +34,25 @@ struct alignas(4 * W) TriW {
   std::uint32_t prim[W];
 };
 
+// Per triangle group, the lanes whose hits are filtered (traverse.h's hit_counts): bit k of
+// cull is lane k's RAIO_TRI_CULL_BACK, of alpha its RAIO_TRI_ALPHA_MASK. Kept beside the groups,
+// not in them, so that scenes without such triangles keep the groups' size and hot loops.
+struct GroupFilter {
+  std::uint8_t cull = 0, alpha = 0;
+};
+
 template <int W>
 struct AccelW {
   std::vector<NodeW<W>> nodes;  // nodes[0] is the root
   std::vector<TriW<W>> groups;
+  std::vector<GroupFilter> filters;  // by group; empty when no triangle is filtered
+};
+
+// What a leaf needs to filter its hits as the shared traversal does: the groups' filter bits
+// (null: no hit is filtered, the unfiltered frame) and the frame's flags (triangle_alpha's).
+struct HitFilter {
+  const GroupFilter* groups = nullptr;
+  std::uint32_t flags = 0;
 };
 
 struct CpuAccelData {
@@ -47,14 +62,14 @@ struct CpuAccelData {
 };
 
 // The AVX2 traversal (cpu_accel_avx2.cpp); call only where the CPU has AVX2.
-void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
-                          gpu::HitItem* hits, std::size_t n);
-void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                         std::uint8_t* occluded, std::size_t n, std::size_t stride);
+void intersect_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const HitFilter& f,
+                          const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n);
+void occluded_batch_avx2(const AccelW<8>& a, const gpu::SceneView& scene, const HitFilter& f,
+                         const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n, std::size_t stride);
 // The AVX-512 traversal (cpu_accel_avx512.cpp): 16-ray packets; only where the CPU has AVX-512 F.
-void intersect_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::RayItem* rays,
-                            gpu::HitItem* hits, std::size_t n);
-void occluded_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                           std::uint8_t* occluded, std::size_t n, std::size_t stride);
+void intersect_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, const HitFilter& f,
+                            const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n);
+void occluded_batch_avx512(const AccelW<8>& a, const gpu::SceneView& scene, const HitFilter& f,
+                           const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n, std::size_t stride);
 
 }  // namespace raio::cpu

@@ -103,9 +103,9 @@ class CpuBackend final : public Backend {
     view_.colors = or_null(scene_.colors);
     view_.tangents = or_null(scene_.tangents);
     view_.sky = scene_.sky;
-    // The wide SIMD traversal (cpu_accel) has no alpha test or back-face filter: scenes with
-    // either run the shared traversal, exactly what the Vulkan kernels run.
-    accel_ = scene_.hit_filter ? CpuAccel{} : build_cpu_accel(scene_);
+    // Alpha cut-outs and single-sided triangles included: the wide kernels filter their hits as
+    // the shared traversal does (cpu_accel_kernels.h).
+    accel_ = build_cpu_accel(scene_);
   }
 
   // The CPU's memory is the host's: its film is the host film, so resolve and upload copy nothing.

@@ -28,7 +28,12 @@
 //   traversal reaches;
 // - the watertight rows and the inverse directions are computed lane-wise with the scalar
 //   code's operations (safe_rcp, watertight_setup: the same divisions and products by exact
-//   0 and 1), so a packet's lanes use the very rows the single-ray code would.
+//   0 and 1), so a packet's lanes use the very rows the single-ray code would;
+// - hits on filtered triangles (cpu_accel_kernels.h) go through hit_counts' own decision: a
+//   single-sided triangle's back face test is its expression lane for lane (glm::cross of the
+//   group's exact vertex copies, then dot as glm rounds it, (x + y) + z, and > 0), and every lane
+//   of an alpha-tested triangle calls hit_counts itself; as in list_closest the filter sees only
+//   hits that closer_hit accepts, and shadow rays (list_any) apply the alpha test only.
 #pragma once
 #include <bit>
 #include <cstdlib>
@@ -333,10 +338,57 @@ inline typename P::M lane_triangle(const TriW<8>& g, int k, const Packet<P, N>& 
   return P::mand(ok, P::mand(P::cmpgt(t, zero), P::cmplt(t, tm)));
 }
 
+// hit_counts(closest = true) of triangle k of group g for the lanes in `cand`: the back-face
+// test lane-wise, then the alpha test lane by lane. Returns the lanes whose hit counts.
+template <class P, class N>
+inline typename P::M filter_closest(const gpu::SceneView& scene, const TriW<8>& g, int k, GroupFilter gf,
+                                    const Packet<P, N>& pk, typename P::M cand, typename P::R ev,
+                                    typename P::R ew, typename P::R inv, std::uint32_t flags) {
+  using R = typename P::R;
+  if (gf.cull >> k & 1u) {
+    const glm::vec3 v0(g.v[0][k], g.v[1][k], g.v[2][k]), v1(g.v[3][k], g.v[4][k], g.v[5][k]);
+    const glm::vec3 v2(g.v[6][k], g.v[7][k], g.v[8][k]);
+    const glm::vec3 nrm = glm::cross(v1 - v0, v2 - v0);
+    R dot = P::add(P::add(P::mul(P::set1(nrm.x), P::load(pk.dx[0])), P::mul(P::set1(nrm.y), P::load(pk.dx[1]))),
+                   P::mul(P::set1(nrm.z), P::load(pk.dx[2])));
+    cand = P::mandn(cand, P::cmpgt(dot, P::zero()));
+  }
+  unsigned keep = P::bits(cand);
+  if ((gf.alpha >> k & 1u) && keep) {
+    alignas(64) float u[P::W], v[P::W];
+    P::store(u, P::mul(ev, inv));
+    P::store(v, P::mul(ew, inv));
+    const gpu::Triangle& tri = scene.triangles[g.prim[k]];
+    for (unsigned m = keep; m; m &= m - 1) {
+      int l = __builtin_ctz(m);
+      const glm::vec3 dir(pk.dx[0][l], pk.dx[1][l], pk.dx[2][l]);
+      if (!gpu::hit_counts(scene, flags, tri, dir, u[l], v[l], true)) keep &= ~(1u << l);
+    }
+    cand = P::mask_of(keep);
+  }
+  return cand;
+}
+
+// hit_counts(closest = false) of alpha-tested triangle k for the lanes in hb (shadow rays).
+template <class P, class N>
+inline unsigned filter_any(const gpu::SceneView& scene, const TriW<8>& g, int k, const Packet<P, N>& pk,
+                           unsigned hb, typename P::R ev, typename P::R ew, typename P::R inv, std::uint32_t flags) {
+  alignas(64) float u[P::W], v[P::W];
+  P::store(u, P::mul(ev, inv));
+  P::store(v, P::mul(ew, inv));
+  const gpu::Triangle& tri = scene.triangles[g.prim[k]];
+  for (unsigned m = hb; m; m &= m - 1) {
+    int l = __builtin_ctz(m);
+    const glm::vec3 dir(pk.dx[0][l], pk.dx[1][l], pk.dx[2][l]);
+    if (!gpu::hit_counts(scene, flags, tri, dir, u[l], v[l], false)) hb &= ~(1u << l);
+  }
+  return hb;
+}
+
 // list_closest over a leaf for the lanes in `lanes`, triangle by triangle.
 template <class P, class N>
 inline void leaf_closest_lanes(const gpu::SceneView& scene, const TriW<8>* g, std::uint32_t ng, Packet<P, N>& pk,
-                               unsigned lanes) {
+                               unsigned lanes, const GroupFilter* gf, std::uint32_t flags) {
   using R = typename P::R;
   using M = typename P::M;
   R tm = P::load(pk.tm), ht = P::load(pk.t), hu = P::load(pk.u), hv = P::load(pk.v);
@@ -369,6 +421,8 @@ inline void leaf_closest_lanes(const gpu::SceneView& scene, const TriW<8>* g, st
         }
         closer = P::mor(closer, P::mask_of(won));
       }
+      if (gf && ((gf[j].cull | gf[j].alpha) >> k & 1u) && P::bits(closer))
+        closer = filter_closest<P, N>(scene, grp, k, gf[j], pk, closer, ev, ew, inv, flags);
       unsigned cb = P::bits(closer);
       if (!cb) continue;
       ht = P::blend(closer, ht, t);
@@ -390,7 +444,8 @@ inline void leaf_closest_lanes(const gpu::SceneView& scene, const TriW<8>* g, st
 
 // list_any over a leaf for the lanes in `lanes`; returns the lanes found blocked.
 template <class P, class N>
-inline unsigned leaf_any_lanes(const TriW<8>* g, std::uint32_t ng, const Packet<P, N>& pk, unsigned lanes) {
+inline unsigned leaf_any_lanes(const gpu::SceneView& scene, const TriW<8>* g, std::uint32_t ng, const Packet<P, N>& pk,
+                               unsigned lanes, const GroupFilter* gf, std::uint32_t flags) {
   using R = typename P::R;
   using M = typename P::M;
   const R tt = P::load(pk.ttri);
@@ -408,6 +463,7 @@ inline unsigned leaf_any_lanes(const TriW<8>* g, std::uint32_t ng, const Packet<
       M hit = lane_triangle<P, N>(grp, k, pk, act, tt, t, ev, ew, inv);
       if (!P::bits(hit)) continue;
       unsigned hb = P::bits(P::mand(hit, lane_in_box<P, N>(gb, k, pk, t)));
+      if (hb && gf && (gf[j].alpha >> k & 1u)) hb = filter_any<P, N>(scene, grp, k, pk, hb, ev, ew, inv, flags);
       if (!hb) continue;
       blocked |= hb;
       act = P::mandn(act, P::mask_of(hb));
@@ -429,7 +485,7 @@ struct Entry {
 
 // Closest hit (Any = false) or any hit (Any = true) for the lanes in pk.live from the root.
 template <bool Any, class P, class N>
-inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, N>& pk) {
+inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, const HitFilter& f, Packet<P, N>& pk) {
   using R = typename P::R;
   using M = typename P::M;
   const TriW<8>* groups = d.groups.data();
@@ -447,14 +503,17 @@ inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, 
       float tm = pk.tm[l], tt = pk.ttri[l];
       bool hit = kernels::traverse<N>(
           d, r, [&] { return tm; },
-          [&](const TriW<8>* g, std::uint32_t ng) { return kernels::leaf_any<N>(scene, g, ng, r, tt); }, node);
+          [&](const TriW<8>* g, std::uint32_t ng) {
+            return kernels::leaf_any<N>(scene, g, ng, r, tt, kernels::leaf_filter(d, f, g), f.flags);
+          },
+          node);
       if (hit) pk.live &= ~(1u << l);
     } else {
       gpu::HitItem h{pk.t[l], pk.u[l], pk.v[l], pk.prim[l]};
       kernels::traverse<N>(
           d, r, [&] { return h.t * gpu::RAIO_T_MARGIN; },
           [&](const TriW<8>* g, std::uint32_t ng) {
-            kernels::leaf_closest<N>(scene, g, ng, r, h);
+            kernels::leaf_closest<N>(scene, g, ng, r, h, kernels::leaf_filter(d, f, g), f.flags);
             return false;
           },
           node);
@@ -469,11 +528,12 @@ inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, 
   auto leaf = [&](std::uint32_t c, unsigned m) {
     const TriW<8>* g = groups + (c & kFirstMask);
     std::uint32_t ng = (c & ~kLeafBit) >> kGroupShift;
+    const GroupFilter* gf = f.groups ? f.groups + (c & kFirstMask) : nullptr;
     if (__builtin_popcount(m) >= tLeaf) {
       if constexpr (Any) {
-        pk.live &= ~leaf_any_lanes<P, N>(g, ng, pk, m);
+        pk.live &= ~leaf_any_lanes<P, N>(scene, g, ng, pk, m, gf, f.flags);
       } else {
-        leaf_closest_lanes<P, N>(scene, g, ng, pk, m);
+        leaf_closest_lanes<P, N>(scene, g, ng, pk, m, gf, f.flags);
         pk.tm_hi = max_tm(pk, pk.live);
       }
     } else {
@@ -481,10 +541,10 @@ inline void traverse(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, 
         int l = __builtin_ctz(m);
         Ray<N>& r = pk.single(l);
         if constexpr (Any) {
-          if (kernels::leaf_any<N>(scene, g, ng, r, pk.ttri[l])) pk.live &= ~(1u << l);
+          if (kernels::leaf_any<N>(scene, g, ng, r, pk.ttri[l], gf, f.flags)) pk.live &= ~(1u << l);
         } else {
           gpu::HitItem h{pk.t[l], pk.u[l], pk.v[l], pk.prim[l]};
-          kernels::leaf_closest<N>(scene, g, ng, r, h);
+          kernels::leaf_closest<N>(scene, g, ng, r, h, gf, f.flags);
           pk.t[l] = h.t;
           pk.u[l] = h.u;
           pk.v[l] = h.v;
@@ -587,8 +647,8 @@ inline unsigned load_lanes(Packet<P, N>& pk, const float* base, const std::int32
 // packet; returns the lanes left over (for the single-ray kernels) and, for any-hit, sets
 // `blocked` to the packet lanes found occluded.
 template <bool Any, class P, class N>
-inline unsigned run_groups(const AccelW<8>& d, const gpu::SceneView& scene, Packet<P, N>& pk, unsigned lanes,
-                           const unsigned neg[3], unsigned& blocked) {
+inline unsigned run_groups(const AccelW<8>& d, const gpu::SceneView& scene, const HitFilter& f, Packet<P, N>& pk,
+                           unsigned lanes, const unsigned neg[3], unsigned& blocked) {
   unsigned rest = lanes, left = 0;
   blocked = 0;
   while (rest) {
@@ -602,15 +662,15 @@ inline unsigned run_groups(const AccelW<8>& d, const gpu::SceneView& scene, Pack
     }
     setup_frustum(pk, grp);
     pk.live = grp;
-    traverse<Any>(d, scene, pk);
+    traverse<Any>(d, scene, f, pk);
     blocked |= grp & ~pk.live;
   }
   return left;
 }
 
 template <class P, class N>
-inline void closest_packets(const AccelW<8>& d, const gpu::SceneView& scene, const gpu::RayItem* rays,
-                            gpu::HitItem* hits, std::size_t n) {
+inline void closest_packets(const AccelW<8>& d, const gpu::SceneView& scene, const HitFilter& f,
+                            const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n) {
   using R = typename P::R;
   constexpr int W = P::W;
   constexpr int kItem = sizeof(gpu::RayItem) / sizeof(float);
@@ -638,11 +698,11 @@ inline void closest_packets(const AccelW<8>& d, const gpu::SceneView& scene, con
     P::store(pk->v, P::zero());
     P::store(reinterpret_cast<float*>(pk->prim), no_hit);
     unsigned blocked;
-    unsigned single = run_groups<false>(d, scene, *pk, ok, neg, blocked) | (~ok & valid);
+    unsigned single = run_groups<false>(d, scene, f, *pk, ok, neg, blocked) | (~ok & valid);
     for (int l = 0; l < cnt; ++l) hits[i + l] = gpu::HitItem{pk->t[l], pk->u[l], pk->v[l], pk->prim[l]};
     for (; single; single &= single - 1) {
       int l = __builtin_ctz(single);
-      kernels::closest_batch<N>(d, scene, rays + i + l, hits + i + l, 1);
+      kernels::closest_batch<N>(d, scene, f, rays + i + l, hits + i + l, 1);
     }
   }
 }
@@ -651,8 +711,8 @@ inline void closest_packets(const AccelW<8>& d, const gpu::SceneView& scene, con
 // form the packets, so a packet's rays share their end point; empty slots (tmax <= 0) are
 // skipped and left unoccluded. Any stride gives the same answers; this one is fast.
 template <class P, class N>
-inline void any_packets(const AccelW<8>& d, const gpu::SceneView& scene, const gpu::ShadowItem* shadows,
-                        std::uint8_t* occluded, std::size_t n, std::size_t stride) {
+inline void any_packets(const AccelW<8>& d, const gpu::SceneView& scene, const HitFilter& f,
+                        const gpu::ShadowItem* shadows, std::uint8_t* occluded, std::size_t n, std::size_t stride) {
   using R = typename P::R;
   constexpr int W = P::W;
   constexpr int kItem = sizeof(gpu::ShadowItem) / sizeof(float);
@@ -684,11 +744,11 @@ inline void any_packets(const AccelW<8>& d, const gpu::SceneView& scene, const g
       P::store(pk->ttri, tmax);
       P::store(pk->tm, P::mul(tmax, P::set1(gpu::RAIO_T_MARGIN)));
       unsigned blocked;
-      unsigned single = run_groups<true>(d, scene, *pk, ok, neg, blocked) | (~ok & valid);
+      unsigned single = run_groups<true>(d, scene, f, *pk, ok, neg, blocked) | (~ok & valid);
       for (unsigned m = blocked; m; m &= m - 1) occluded[slot[__builtin_ctz(m)]] = 1;
       for (; single; single &= single - 1) {
         int l = __builtin_ctz(single);
-        kernels::any_batch<N>(d, scene, shadows + slot[l], occluded + slot[l], 1);
+        kernels::any_batch<N>(d, scene, f, shadows + slot[l], occluded + slot[l], 1);
       }
     }
   }

@@ -9,7 +9,10 @@
 //   multiple of the packet, single-lane batches;
 // - rays straight through lattice vertices with signed-zero direction components (where the
 //   short form's sheared coordinates are exactly zero and the general form must decide);
-// - the renderer's shadow slots of two lights (stride 2) with empty slots between.
+// - the renderer's shadow slots of two lights (stride 2) with empty slots between;
+// - hit filters (issue 15): single-sided triangles (camera and mirror rays skip their backs,
+//   shadow rays do not) and alpha cut-outs, in whole scenes and mixed with plain triangles,
+//   hit from the front, from behind, grazing and through shared edges and vertices.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,11 +23,13 @@
 
 #include "cpu/cpu_intersect.h"
 #include "engine/camera_setup.h"
+#include "engine/gltf_loader.h"
 #include "engine/prepared_scene.h"
 #include "kernels/shared/stages.h"
 #include "scenes/generated_scenes.h"
 #include "stability_cases.h"
 #include "support/meshes.h"
+#include "support/tiled_scene.h"
 
 namespace raio {
 namespace {
@@ -36,6 +41,13 @@ gpu::SceneView view_of(const PreparedScene& p) {
   v.normals = p.normals.empty() ? nullptr : p.normals.data();
   v.materials = p.materials.data();
   v.lights = p.lights.empty() ? nullptr : p.lights.data();
+  auto or_null = [](const auto& x) { return x.empty() ? nullptr : x.data(); };
+  v.texel_pool = or_null(p.textures.words);
+  v.texture_refs = or_null(p.textures.refs);
+  v.shading_materials = or_null(p.shading_materials);
+  v.uvs = or_null(p.uvs);
+  v.colors = or_null(p.colors);
+  v.tangents = or_null(p.tangents);
   return v;
 }
 
@@ -43,7 +55,7 @@ gpu::FrameParams params_of(const PreparedScene& p, std::uint32_t lights = 0) {
   gpu::FrameParams fp{};
   fp.triangle_count = std::uint32_t(p.triangles.size());
   fp.node_count = std::uint32_t(p.nodes.size());
-  fp.flags = p.uses_bvh ? gpu::RAIO_FLAG_USE_BVH : 0u;
+  fp.flags = (p.uses_bvh ? gpu::RAIO_FLAG_USE_BVH : 0u) | scene_feature_flags(p);
   fp.light_count = lights;
   return fp;
 }
@@ -279,6 +291,231 @@ TEST(CpuPackets, SignedZeroVertex) {
               }
       EXPECT_EQ(check_closest(p, rays, "signed-zero vertex", 256), rays.size());
     }
+}
+
+// ---- Hit filters: single-sided (RAIO_TRI_CULL_BACK) and alpha-tested (RAIO_TRI_ALPHA_MASK) ----
+
+Scene with_flags(Scene s, std::uint32_t flags, std::uint32_t every) {
+  for (std::size_t i = 0; i < s.triangles.size(); ++i)
+    if (i % every == 0) s.triangles[i].flags |= flags;
+  return s;
+}
+
+std::vector<gpu::HitItem> shared_hits(const PreparedScene& p, const std::vector<gpu::RayItem>& rays) {
+  std::vector<gpu::HitItem> h(rays.size());
+  cpu::intersect_batch(view_of(p), params_of(p), rays.data(), h.data(), rays.size());
+  return h;
+}
+
+std::vector<std::uint8_t> shared_occluded(const PreparedScene& p, const std::vector<gpu::ShadowItem>& sh) {
+  std::vector<std::uint8_t> o(sh.size());
+  cpu::occluded_batch(view_of(p), params_of(p), sh.data(), o.data(), sh.size());
+  return o;
+}
+
+// Bundles of 16 rays from one origin towards one small region (so that packets form), from
+// outside the scene's box and from among its triangles, every fourth bundle with incoherent
+// directions instead; and shadow rays along the same lines, ending before or past the region.
+void bundles(const Bounds& b, std::size_t count, std::uint32_t seed, std::vector<gpu::RayItem>& rays,
+             std::vector<gpu::ShadowItem>& shadows) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  const glm::vec3 ext = b.hi - b.lo;
+  auto point = [&](float grow) {
+    return b.lo - grow * ext + (1.0f + 2.0f * grow) * ext * glm::vec3(u01(rng), u01(rng), u01(rng));
+  };
+  for (std::size_t k = 0; k < count; ++k) {
+    const glm::vec3 o = point(k % 2 ? 0.6f : 0.0f);
+    const glm::vec3 target = point(0.0f);
+    for (int l = 0; l < 16; ++l) {
+      glm::vec3 t = target + 0.03f * ext * glm::vec3(u01(rng) - 0.5f, u01(rng) - 0.5f, u01(rng) - 0.5f);
+      if (k % 4 == 3) t = o + glm::vec3(u01(rng) - 0.5f, u01(rng) - 0.5f, u01(rng) - 0.5f);
+      gpu::RayItem r{};
+      r.origin = o;
+      r.dir = glm::normalize(t - o);
+      r.tmax = gpu::RAIO_FAR;
+      rays.push_back(r);
+      const float len = glm::length(target - o) * (0.3f + 0.9f * u01(rng));
+      shadows.push_back(gpu::ShadowItem{o, len, r.dir, 0u, glm::vec3(1.0f), 0u});
+    }
+  }
+}
+
+// The oracle against the definition of culling (independent of any traversal): a ray's closest
+// hit in the single-sided scene is the plain scene's wherever that is not the back of a culled
+// triangle, and elsewhere a farther one (or none); shadow rays see every back. Returns the rays
+// whose hit was culled.
+std::size_t check_culling(const PreparedScene& plain, const PreparedScene& culled, const std::vector<gpu::RayItem>& rays,
+                          const std::vector<gpu::ShadowItem>& shadows, const char* what) {
+  std::vector<std::uint32_t> flags(culled.triangles.size()), id_of(culled.triangles.size());
+  for (std::size_t i = 0; i < culled.triangles.size(); ++i) flags[culled.triangles[i].id] = culled.triangles[i].flags;
+  const auto hp = shared_hits(plain, rays), hc = shared_hits(culled, rays);
+  auto id = [](const PreparedScene& p, const gpu::HitItem& h) {
+    return h.prim == gpu::RAIO_NO_HIT ? gpu::RAIO_NO_HIT : p.triangles[h.prim].id;
+  };
+  std::size_t n_culled = 0, wrong = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    bool back = false;
+    if (hp[i].prim != gpu::RAIO_NO_HIT) {
+      const gpu::Triangle& t = plain.triangles[hp[i].prim];
+      back = (flags[t.id] & gpu::RAIO_TRI_CULL_BACK) && glm::dot(glm::cross(t.v1 - t.v0, t.v2 - t.v0), rays[i].dir) > 0.0f;
+    }
+    if (back) {
+      ++n_culled;
+      wrong += id(culled, hc[i]) == id(plain, hp[i]) || hc[i].t < hp[i].t;
+    } else {
+      wrong += id(culled, hc[i]) != id(plain, hp[i]) || std::memcmp(&hc[i], &hp[i], 3 * sizeof(float)) != 0;
+    }
+  }
+  EXPECT_EQ(wrong, 0u) << what;
+  EXPECT_EQ(shared_occluded(plain, shadows), shared_occluded(culled, shadows)) << what;
+  return n_culled;
+}
+
+// Closed meshes (a tessellated cube, a sphere) and a soup with degenerate and duplicate
+// triangles, hit from outside and from inside, all single-sided and one triangle in three.
+TEST(CpuPackets, SingleSidedMeshesFrontAndBack) {
+  std::vector<gpu::Triangle> tris = test::to_triangles(test::tessellated_cube(6, 1.0f, glm::vec3(0.0f)));
+  const auto sphere = test::to_triangles(test::icosphere(3, 0.8f, glm::vec3(2.5f, 0.0f, 0.0f)));
+  const auto soup = test::random_soup(3000, 11, glm::vec3(0.0f, 2.5f, 0.0f), 3.0f, true);
+  tris.insert(tris.end(), sphere.begin(), sphere.end());
+  tris.insert(tris.end(), soup.begin(), soup.end());
+  const Scene base = test::scene_of(tris);
+  const PreparedScene plain = prepare_scene(base, Accel::bvh);
+  std::vector<gpu::RayItem> rays;
+  std::vector<gpu::ShadowItem> shadows;
+  bundles(base.bounds, 600, 3, rays, shadows);
+  for (std::uint32_t every : {1u, 3u}) {
+    const std::string what = "single-sided meshes, every " + std::to_string(every);
+    const PreparedScene p = prepare_scene(with_flags(base, gpu::RAIO_TRI_CULL_BACK, every), Accel::bvh);
+    EXPECT_GT(check_culling(plain, p, rays, shadows, what.c_str()), rays.size() / 50) << what;
+    EXPECT_GT(check_closest(p, rays, what.c_str()), rays.size() / 4);
+    for (std::size_t b : {1u, 13u}) check_closest(p, std::vector<gpu::RayItem>(rays.begin(), rays.begin() + 400), what.c_str(), b);
+    EXPECT_GT(check_occluded(p, shadows, 0, what.c_str()), shadows.size() / 10);
+  }
+}
+
+// A camera's rays and its shadow slots (two lights) on a single-sided terrain, the scene most
+// glTF assets are: packets over culled triangles.
+TEST(CpuPackets, SingleSidedTerrainFrame) {
+  Scene scene = with_flags(generate_scene("gen:terrain:20000"), gpu::RAIO_TRI_CULL_BACK, 1);
+  RenderSettings s;
+  s.width = 160;
+  s.height = 120;
+  s.accel = Accel::bvh;
+  RenderJob job = make_render_job(scene, s);
+  std::vector<gpu::RayItem> rays;
+  std::vector<gpu::ShadowItem> shadows;
+  frame_rays(job, rays, shadows);
+  ASSERT_TRUE(job.prepared.hit_filter);
+  EXPECT_GT(check_closest(job.prepared, rays, "single-sided terrain"), rays.size() / 2);
+  EXPECT_GT(check_occluded(job.prepared, shadows, 2, "single-sided terrain shadow slots"), shadows.size() / 20);
+  // From below, through the terrain: every hit is a back face, so all are culled.
+  std::vector<gpu::RayItem> up = rays;
+  for (gpu::RayItem& r : up) r.dir.y = -r.dir.y;
+  for (gpu::RayItem& r : up) r.origin.y = 2.0f * job.prepared.nodes[0].bmin.y - r.origin.y;
+  const PreparedScene plain = prepare_scene(generate_scene("gen:terrain:20000"), Accel::bvh);
+  std::vector<gpu::ShadowItem> none;
+  EXPECT_GT(check_culling(plain, job.prepared, up, none, "terrain from below"), up.size() / 4);
+  check_closest(job.prepared, up, "terrain from below");
+}
+
+// The lattice of RaysThroughLatticeVertices, single-sided (its front faces +z): rays down
+// through vertices and edges hit, the same rays up from below are all culled, grazing rays at
+// about 1e-3 to the plane from either side.
+TEST(CpuPackets, SingleSidedLatticeEdgesVerticesGrazing) {
+  std::vector<gpu::Triangle> tris;
+  const int n = 24;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      glm::vec3 a(i, j, 0), b(i + 1, j, 0), c(i, j + 1, 0), d(i + 1, j + 1, 0);
+      tris.push_back(gpu::Triangle{a, 0, b, 0, d, gpu::RAIO_TRI_CULL_BACK});
+      tris.push_back(gpu::Triangle{a, 0, d, 0, c, gpu::RAIO_TRI_CULL_BACK});
+    }
+  const PreparedScene p = prepare_scene(test::scene_of(tris), Accel::bvh);
+  ASSERT_TRUE(p.hit_filter);
+  std::vector<gpu::RayItem> down, up, grazing;
+  for (float dz : {-1.0f, 1.0f})
+    for (const glm::vec3 dxy : {glm::vec3(0.0f), glm::vec3(-0.0f, 0.0f, 0.0f), glm::vec3(0.3f, 0.2f, 0.0f)})
+      for (int j = 0; j <= 2 * n; ++j)
+        for (int i = 0; i <= 2 * n; ++i) {
+          gpu::RayItem r{};
+          r.dir = dxy + glm::vec3(0.0f, 0.0f, dz);
+          r.origin = glm::vec3(0.5f * float(i), 0.5f * float(j), 0.0f) - 3.0f * r.dir;
+          r.tmax = gpu::RAIO_FAR;
+          (dz < 0.0f ? down : up).push_back(r);
+        }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  for (int k = 0; k < 4000; ++k) {
+    const float side = k % 2 ? 1.0f : -1.0f;
+    gpu::RayItem r{};
+    r.origin = glm::vec3(-1.0f, float(n) * u01(rng), side * 1e-2f);
+    r.dir = glm::normalize(glm::vec3(1.0f, 0.4f * (u01(rng) - 0.5f), -side * 1e-3f * (0.5f + u01(rng))));
+    r.tmax = gpu::RAIO_FAR;
+    grazing.push_back(r);
+  }
+  // All but a few aimed at the lattice's outer edge (the aim point rounds off it).
+  EXPECT_GT(check_closest(p, down, "lattice from above"), down.size() * 9 / 10);
+  EXPECT_EQ(check_closest(p, up, "lattice from below"), 0u);
+  EXPECT_GT(check_closest(p, grazing, "grazing"), grazing.size() / 4);
+  std::vector<gpu::ShadowItem> sh;
+  for (const auto* set : {&up, &grazing})
+    for (const auto& r : *set) sh.push_back(gpu::ShadowItem{r.origin, 40.0f, r.dir, 0u, glm::vec3(1.0f), 0u});
+  EXPECT_GT(check_occluded(p, sh, 0, "lattice backs and grazing (shadow)"), up.size() / 2);
+}
+
+// BoxTextured with every third texel transparent and a MASK cutoff of 0.5 (test_hybrid's
+// cut-out box), 6 x 6 x 6 copies: masked triangles everywhere, or one in 16 among single-sided or
+// plain ones. Camera rays and shadow slots, and bundles from inside and outside.
+TEST(CpuPackets, AlphaMaskedCutOuts) {
+  Scene box = load_gltf_file(std::filesystem::path(RAIO_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "khronos-BoxTextured.glb");
+  for (gpu::ShadingMaterial& m : box.shading_materials) m.alpha_cutoff = 0.5f;
+  for (const gpu::ShadingMaterial& m : box.shading_materials) {
+    if (m.base_texture == gpu::RAIO_NO_TEXTURE) continue;
+    const gpu::TextureRef& t = box.textures.refs[m.base_texture];
+    const std::uint32_t texels = (t.size & 0xffffu) * (t.size >> 16);
+    for (std::uint32_t k = 0; k < texels; k += 3) box.textures.words[t.offset + k] &= 0x00ffffffu;
+  }
+  const Scene grid = test::tiled(box, glm::ivec3(6), glm::vec3(1.5f));
+  struct Case {
+    const char* name;
+    Scene scene;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"all masked, half single-sided",
+                   with_flags(with_flags(grid, gpu::RAIO_TRI_ALPHA_MASK, 1), gpu::RAIO_TRI_CULL_BACK, 2)});
+  cases.push_back({"one in 16 masked, the rest single-sided",
+                   with_flags(with_flags(grid, gpu::RAIO_TRI_CULL_BACK, 1), gpu::RAIO_TRI_ALPHA_MASK, 16)});
+  cases.push_back({"one in 16 masked among plain triangles", with_flags(grid, gpu::RAIO_TRI_ALPHA_MASK, 16)});
+  const PreparedScene plain = prepare_scene(grid, Accel::bvh);
+  for (const Case& c : cases) {
+    RenderSettings s;
+    s.width = 128;
+    s.height = 96;
+    s.accel = Accel::bvh;
+    RenderJob job = make_render_job(c.scene, s);
+    ASSERT_TRUE(job.prepared.hit_filter);
+    std::vector<gpu::RayItem> rays;
+    std::vector<gpu::ShadowItem> shadows;
+    frame_rays(job, rays, shadows);
+    const std::uint32_t lights = std::uint32_t(job.prepared.lights.size());
+    std::vector<gpu::RayItem> rb;
+    std::vector<gpu::ShadowItem> sb;
+    bundles(c.scene.bounds, 400, 9, rb, sb);
+    EXPECT_GT(check_closest(job.prepared, rays, c.name), rays.size() / 8);
+    EXPECT_GT(check_closest(job.prepared, rb, c.name), rb.size() / 4);
+    EXPECT_GT(check_occluded(job.prepared, shadows, lights, c.name), 0u);
+    const std::size_t blocked = check_occluded(job.prepared, sb, 0, c.name);
+    // The cut-outs let rays through that the opaque boxes stop.
+    std::size_t through = 0;
+    const auto hm = shared_hits(job.prepared, rb), hp = shared_hits(plain, rb);
+    for (std::size_t i = 0; i < rb.size(); ++i) through += hm[i].t > hp[i].t;
+    EXPECT_GT(through, rb.size() / 100) << c.name;
+    std::size_t blocked_plain = 0;
+    for (auto o : shared_occluded(plain, sb)) blocked_plain += o;
+    EXPECT_LT(blocked, blocked_plain) << c.name;
+  }
 }
 
 }  // namespace

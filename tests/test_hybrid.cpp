@@ -19,6 +19,7 @@
 #include "engine/vulkan/vulkan_backend.h"
 #include "scenes/builtin_scenes.h"
 #include "support/render_helpers.h"
+#include "support/tiled_scene.h"
 
 namespace raio {
 namespace {
@@ -190,6 +191,8 @@ TEST(Hybrid, AssetFeaturesEqualTheSingleDeviceFrameBitForBit) {
   cases.push_back({"vertex colours", corpus("khronos-BoxVertexColors.glb"), false});
   cases.push_back({"emission", corpus("khronos-EmissiveStrengthTest.glb"), true});
   cases.push_back({"cut-outs", cut_out_box(), true});
+  // Enough copies for a BVH of many leaves: the CPU's wide kernels filter the hits (issue 15).
+  cases.push_back({"cut-out boxes", test::tiled(cut_out_box(), glm::ivec3(5, 4, 3), glm::vec3(1.4f)), false});
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     RenderSettings rs = settings(80, 56, 2);
