@@ -46,7 +46,7 @@ struct SseV {
 
 namespace raio::cpu {
 namespace {
-// The wide kernels know not the paper's MT-epsilon test: such frames take the shared traversal,
+// The wide kernels lack the paper's MT-epsilon test: such frames take the shared traversal,
 // exactly what the GLSL kernels run.
 bool shared_only(const CpuAccel& accel, const gpu::FrameParams& fp) {
   return !accel.data || (fp.flags & gpu::RAIO_FLAG_USE_BVH) == 0u || (fp.flags & gpu::RAIO_FLAG_MT_EPSILON) != 0u;
