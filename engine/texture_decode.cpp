@@ -100,10 +100,14 @@ bool decode_texture_image(std::span<const unsigned char> bytes, Rgba8Image& out,
   return true;
 }
 
+void check_environment_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path.string(), "environment file not found");
+}
+
 std::vector<float> read_environment(const std::filesystem::path& path, std::uint32_t& width, std::uint32_t& height) {
   const std::string where = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(where, "environment file not found");
+  check_environment_file(path);
   auto in = OIIO::ImageInput::open(where);
   if (!in) throw Error(where, oiio_error("cannot read the environment image"));
   const OIIO::ImageSpec& spec = in->spec();

@@ -24,5 +24,8 @@ std::string sniff_image_format(std::span<const unsigned char> bytes);
 // An equirectangular environment (EXR, HDR, or any format OIIO reads) as linear float RGB.
 // Throws raio::Error(where = path) when it cannot be read or is too large.
 std::vector<float> read_environment(const std::filesystem::path& path, std::uint32_t& width, std::uint32_t& height);
+// read_environment's first check alone, for front ends that fail cheap mistakes before loading
+// a scene: Error(path, "environment file not found") unless path is a regular file.
+void check_environment_file(const std::filesystem::path& path);
 
 }  // namespace raio

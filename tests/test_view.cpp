@@ -1,7 +1,9 @@
 // raio-view as issue 6 asks: the scripted preview's screenshot after N frames against
 // `raio render --spp N` of the same camera (the independent oracle: the batch renderer), on
 // both backends, with Vulkan validation on (any message fails the run); the headless error;
-// config files (a bad line names file:line, a good one sets the resolution). The window runs
+// config files (a bad line names file:line, a good one sets the resolution); raio render's
+// look options (issue 11: background, environment, ambient env, exposure, tone mapping) on the
+// command line and in the config file, against raio render's files with the same options. The window runs
 // under its own xvfb-run; every command has a timeout so a stuck window cannot hang the suite.
 #include <gtest/gtest.h>
 
@@ -11,6 +13,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include <OpenImageIO/imageio.h>
 
 #include "cpu/cpu_backend.h"
 #include "engine/image_io.h"
@@ -184,6 +188,12 @@ TEST(View, BadConfigNamesTheLine) {
       // What CLI11's reader would take or skip silently: an INI section, a line under 3 characters.
       {"width = 320\n[view]\nheight = 200\n", 2, "expected 'setting = value', got '[view]'"},
       {"spp = 4\nx\n", 2, "expected 'setting = value', got 'x'"},
+      // Look options: the command line's own message after the line.
+      {"width = 80\ntonemap = filmic\n", 2, "--tonemap: unknown tone mapping 'filmic' (clamp, pbr-neutral, agx)"},
+      {"background = red\n", 1, "--background: 'red' is not a number or R,G,B"},
+      {"exposure = 100\n", 1, "--exposure: must be a finite number of stops in [-64, 64]"},
+      {"exposure = bright\n", 1, "'bright' is not a number"},
+      {"environment_scale = -2\n", 1, "--environment-scale: must be a finite number >= 0"},
   };
   int i = 0;
   for (const Bad& c : cases) {
@@ -212,4 +222,139 @@ TEST(View, ConfigSetsResolution) {
   raio::read_image_rgb(shot, w, h);
   EXPECT_EQ(w, 80);
   EXPECT_EQ(h, 50);
+}
+
+namespace {
+
+// Exactly the same floats (both files decoded by OIIO: EXR radiance, or PNG codes / 255).
+bool same_pixels(const fs::path& a, const fs::path& b) {
+  int wa = 0, ha = 0, wb = 0, hb = 0;
+  const std::vector<float> x = raio::read_image_rgb(a, wa, ha), y = raio::read_image_rgb(b, wb, hb);
+  return wa == wb && ha == hb && x.size() == y.size() &&
+         std::equal(x.begin(), x.end(), y.begin(), [](float p, float q) { return std::memcmp(&p, &q, 4) == 0; });
+}
+
+// An equirectangular environment whose texels vary in both directions, bright enough
+// (peaks of 4) that exposure and tone mapping change its 8-bit codes.
+fs::path environment_exr(const fs::path& dir) {
+  const int w = 64, h = 32;
+  std::vector<float> px(std::size_t(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) px[(std::size_t(y) * w + x) * 3 + c] = 0.4f * float((x * 7 + y * 3 + c * 5) % 11);
+  const fs::path path = dir / "env.exr";
+  auto out = OIIO::ImageOutput::create(path.string());
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+  EXPECT_TRUE(out && out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, px.data()) && out->close());
+  return path;
+}
+
+// The preview's screenshot after 3 frames with `view_look` (default: `look`) and `raio render
+// --spp 3` with `look` (both PNG or both EXR, by `ext`), the same pixels bit for bit.
+void expect_preview_is_render(const fs::path& dir, const std::string& tag, const std::string& backend,
+                              const std::string& look, const std::string& ext, const std::string& view_look = "") {
+  const fs::path shot = dir / (tag + "-view" + ext), want = dir / (tag + "-render" + ext);
+  const std::string size = "--width 72 --height 54 ";
+  const std::string validation = backend == "cpu" ? "" : " --validation";
+  Cmd v = view_in_xvfb("paper:f9 --backend " + backend + " " + size + (view_look.empty() ? look : view_look) +
+                       " --frames 3 --screenshot " +
+                       shot.string() + validation);
+  ASSERT_EQ(v.exit_code, 0) << v.out;
+  const auto r = raio::test::run_raio("render paper:f9 --backend cpu " + size + look + " --spp 3 -q -o " + want.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_image(shot, want);
+  EXPECT_TRUE(same_pixels(shot, want)) << tag << ": " << look;
+}
+
+}  // namespace
+
+// --background: the preview is raio render's image, and every pixel whose three samples all
+// miss holds exactly the colour (0.25 is a power of two: the mean of three is exact).
+TEST(View, BackgroundIsRenderBitForBit) {
+  const fs::path dir = raio::test::temp_dir("view-background");
+  const std::string look = "--background 0.25,0.5,1 ";
+  expect_preview_is_render(dir, "bg", "cpu", look, ".exr");
+  int w = 0, h = 0;
+  const std::vector<float> px = raio::read_image_rgb(dir / "bg-view.exr", w, h);
+  std::size_t sky = 0;
+  for (std::size_t i = 0; i < px.size(); i += 3) sky += px[i] == 0.25f && px[i + 1] == 0.5f && px[i + 2] == 1.0f;
+  std::printf("%zu of %d pixels show the background exactly\n", sky, w * h);
+  // paper:f9's camera sees the background around the scene in a third of its pixels.
+  EXPECT_GT(double(sky), 0.2 * w * h);
+  expect_preview_is_render(dir, "bg-vk", "vulkan", look, ".png");
+}
+
+// An environment (rotated, scaled, lighting the ambient term) under each tone mapping and an
+// exposure: PNG screenshots are raio render's PNGs, byte for byte; EXR stays linear (the
+// same file whatever the tone mapping); and the tone mapping changed the 8-bit image.
+TEST(View, EnvironmentExposureAndTonemapAreRenders) {
+  const fs::path dir = raio::test::temp_dir("view-tonemap");
+  const std::string env = "--environment " + environment_exr(dir).string() +
+                          " --environment-rotation 30 --environment-scale 1.5 --ambient env ";
+  for (const std::string tonemap : {"clamp", "pbr-neutral", "agx"})
+    expect_preview_is_render(dir, tonemap, "cpu", env + "--exposure 1 --tonemap " + tonemap + " ", ".png");
+  EXPECT_FALSE(same_pixels(dir / "clamp-view.png", dir / "pbr-neutral-view.png"));
+  EXPECT_FALSE(same_pixels(dir / "pbr-neutral-view.png", dir / "agx-view.png"));
+  expect_preview_is_render(dir, "linear", "vulkan", env + "--exposure 1 --tonemap agx ", ".exr");
+  const auto r = raio::test::run_raio("render paper:f9 --backend cpu --width 72 --height 54 " + env +
+                                      "--spp 3 -q -o " + (dir / "untouched.exr").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(same_pixels(dir / "linear-view.exr", dir / "untouched.exr"));
+}
+
+// The same options in the config file (under their flag names); the command line wins.
+TEST(View, ConfigLookOptionsAreTheFlags) {
+  const fs::path dir = raio::test::temp_dir("view-config-look");
+  const fs::path env = environment_exr(dir), cfg = dir / "look.cfg";
+  std::ofstream(cfg) << "background = 0.1,0.2,0.3\nenvironment = " << env.string()
+                     << "\nenvironment_rotation = -45\nenvironment-scale = 0.5\nambient = env\nexposure = 0.5\n"
+                        "tonemap = agx\n";
+  const std::string flags = "--background 0.1,0.2,0.3 --environment " + env.string() +
+                            " --environment-rotation -45 --environment-scale 0.5 --ambient env --exposure 0.5 ";
+  expect_preview_is_render(dir, "config", "cpu", flags + "--tonemap agx ", ".png", "--config " + cfg.string());
+  expect_preview_is_render(dir, "override", "cpu", flags + "--tonemap pbr-neutral ", ".png",
+                           "--config " + cfg.string() + " --tonemap pbr-neutral");
+}
+
+// Bad look options: raio render's one line and exit status. A missing file or a bad colour
+// fails before the display is looked for; a file that is no image, when the scene loads.
+TEST(View, BadLookOptionsAreRenderErrors) {
+  const fs::path dir = raio::test::temp_dir("view-bad-look");
+  const fs::path shot = dir / "x.png", junk = dir / "junk.exr";
+  std::ofstream(junk) << "not an image";
+  struct Bad {
+    std::string args;
+    int code;
+  };
+  const Bad headless[] = {
+      {"--environment " + (dir / "none.exr").string(), 1},
+      {"--background 1,2", 2},
+      {"--background red", 2},
+      {"--ambient env", 2},
+      {"--exposure 100", 2},
+      {"--tonemap filmic", 2},
+      {"--environment-scale -1", 2},
+  };
+  auto render_line = [&](const std::string& args) {
+    const auto r = raio::test::run_raio("render paper:f9 " + args + " -o " + (dir / "r.png").string());
+    EXPECT_EQ(line_count(r.out), 1) << r.out;
+    return std::make_pair(r.exit_code, r.out.substr(r.out.find(": error: ")));
+  };
+  for (const Bad& b : headless) {
+    Cmd v = sh("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + kView + " paper:f9 " + b.args +
+               " --frames 1 --screenshot " + shot.string());
+    EXPECT_EQ(v.exit_code, b.code) << b.args << "\n" << v.out;
+    EXPECT_EQ(line_count(v.out), 1) << v.out;
+    const auto [code, line] = render_line(b.args);
+    EXPECT_EQ(code, b.code) << b.args;
+    EXPECT_EQ(v.out.rfind("raio-view" + line, 0), 0u) << v.out << " vs " << line;
+  }
+  Cmd v = view_in_xvfb("paper:f9 --backend cpu --environment " + junk.string() + " --frames 1 --screenshot " + shot.string());
+  EXPECT_EQ(v.exit_code, 1) << v.out;
+  EXPECT_EQ(line_count(v.out), 1) << v.out;
+  const auto [code, line] = render_line("--environment " + junk.string());
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(line.find(junk.string()), std::string::npos) << line;
+  EXPECT_EQ(v.out.rfind("raio-view" + line, 0), 0u) << v.out << " vs " << line;
+  EXPECT_FALSE(fs::exists(shot));
 }

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -77,8 +78,50 @@ float parse_float(const std::string& v, const std::string& where) {
   return x;
 }
 
+// The look options by their config names (the flags without "--", '-' or '_' between words).
+std::optional<std::string>* look_text(app::LookOptions& o, const std::string& key) {
+  if (key == "ambient") return &o.ambient;
+  if (key == "background") return &o.background;
+  if (key == "environment") return &o.environment;
+  if (key == "tonemap") return &o.tonemap;
+  return nullptr;
+}
+
+std::optional<float>* look_number(app::LookOptions& o, const std::string& key) {
+  if (key == "environment_rotation" || key == "environment-rotation") return &o.environment_rotation;
+  if (key == "environment_scale" || key == "environment-scale") return &o.environment_scale;
+  if (key == "exposure") return &o.exposure;
+  return nullptr;
+}
+
+// value for `key` into look, refused as the command line refuses it, named by file:line.
+void set_look(app::LookOptions& look, const std::string& key, const std::string& value, const std::string& where) {
+  app::LookOptions one;
+  if (auto* text = look_text(one, key)) {
+    *text = value;
+  } else {
+    float x = 0.0f;
+    auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), x);
+    if (ec != std::errc() || end != value.data() + value.size()) throw Error(where, "'" + value + "' is not a number");
+    *look_number(one, key) = x;
+  }
+  // The file need not exist yet, nor 'env' have its environment: the command line may give
+  // them; the merged options are checked again before the window opens.
+  if (key != "environment" && value != "env") {
+    try {
+      RenderSettings s;
+      apply_look_options(one, s);
+      validate(s);
+    } catch (const Error& e) {
+      throw Error(where, e.what());
+    }
+  }
+  look = one.over(look);
+}
+
 std::string known_settings() {
-  std::string s = "width, height, spp, screenshot, fly_speed";
+  std::string s = "width, height, spp, screenshot, fly_speed, ambient, background, environment, "
+                  "environment_rotation, environment_scale, exposure, tonemap";
   for (const auto& a : kActions) s += std::string(", key.") + a.name;
   return s;
 }
@@ -155,6 +198,8 @@ ViewConfig parse_config(const std::string& text, const std::string& name, ViewCo
       c.screenshot = value;
     } else if (key == "fly_speed") {
       c.fly_speed = parse_float(value, where);
+    } else if (look_text(c.look, key) || look_number(c.look, key)) {
+      set_look(c.look, key, value, where);
     } else if (key.rfind("key.", 0) == 0) {
       const std::string action = key.substr(4);
       const ActionName* found = nullptr;

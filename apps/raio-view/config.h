@@ -1,5 +1,7 @@
-// The paper's ConfigReader: a small `key = value` file for resolution, key bindings and the
-// screenshot path, read with CLI11's config reader (comments after '#', quotes removed).
+// The paper's ConfigReader: a small `key = value` file for resolution, key bindings, the
+// screenshot path and raio render's look options (background, environment, ambient, exposure,
+// tonemap: apps/common/look_options.h, the command line's names without the dashes, '_' or '-'),
+// read with CLI11's config reader (comments after '#', quotes removed).
 // Every setting has a default, so no file is needed; a bad line is an error naming file:line,
 // never silently ignored.
 #pragma once
@@ -7,6 +9,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include "look_options.h"
 
 namespace raio::view {
 
@@ -24,13 +28,15 @@ struct ViewConfig {
   std::string screenshot = "raio-view-{n}.png";  // {n}: 1, 2, ... per P press
   float fly_speed = 0.5f;  // scene radii per second
   std::map<int, Action> keys;  // GLFW key code -> action
+  app::LookOptions look;  // each checked as the command line's option is; the command line wins
 };
 
 // Defaults, bindings included (Esc, R, Tab, P, +/-, WASD + Q/E, F5..F9).
 ViewConfig default_config();
 
 // Applies the file's lines over `base`. Throws raio::Error(where = "FILE:LINE") for a line
-// without '=', an unknown setting, a bad number or an unknown key name.
+// without '=', an unknown setting, a bad number, an unknown key name, or a look value the
+// command line would refuse (the message then is the option's: "--tonemap: unknown ...").
 ViewConfig read_config(const std::string& path, ViewConfig base);
 // The same over text already in memory (`name` stands in for the file name in errors).
 ViewConfig parse_config(const std::string& text, const std::string& name, ViewConfig base);

@@ -14,6 +14,7 @@
 #include "engine/error.h"
 #include "engine/image_io.h"
 #include "log.h"
+#include "look_options.h"
 #include "thread_count.h"
 #include "version_text.h"
 #include "viewer.h"
@@ -26,6 +27,7 @@ struct Args {
   std::string config_path;
   std::uint32_t width = 0, height = 0, spp = 0, depth = 0;
   std::vector<std::string> keys;
+  raio::app::LookOptions look;  // the command line's; over the config file's
 };
 
 void run(Args& a) {
@@ -48,6 +50,8 @@ void run(Args& a) {
   o.settings.height = a.height ? a.height : config.height;
   o.settings.spp = a.spp ? a.spp : (o.frames ? o.frames : config.spp);
   o.settings.depth = a.depth;
+  // raio render's checks and meaning: a missing environment file fails here, before a window.
+  o.display = raio::app::apply_look_options(a.look.over(config.look), o.settings);
   raio::validate(o.settings);
   o.backend.threads = raio::app::thread_count(o.backend.threads);
   if (!o.screenshot.empty()) raio::check_output_path(o.screenshot, {});
@@ -77,7 +81,8 @@ int main(int argc, char** argv) {
   a.depth = o.settings.depth;
   complete_files(app.add_option("scene", o.scene, "glTF/GLB file, paper:f8, paper:f9, gen:sphere:N or gen:terrain:N")->capture_default_str());
   complete_files(app.add_option("--config", a.config_path,
-                                "key = value file: width, height, spp, screenshot, fly_speed, key.ACTION"));
+                                "key = value file: width, height, spp, screenshot, fly_speed, key.ACTION, and the "
+                                "look options below (background, environment, exposure, ...)"));
   app.add_option("--width", a.width, "Window and image width (default: config, else 640)");
   app.add_option("--height", a.height, "Window and image height (default: config, else 480)");
   app.add_option("--spp", a.spp, "Samples to accumulate while still (default: config, else 64; --frames N: N)");
@@ -101,6 +106,7 @@ int main(int argc, char** argv) {
   app.add_option("--keys", a.keys, "Scripted: key presses FRAME:KEY, e.g. 0:TAB,0:F8 (before that frame's sample)")
       ->delimiter(',')
       ->needs(frames);
+  raio::app::add_look_options(app, a.look);
   raio::app::add_log_options(app);
   raio::app::add_completion(app);
   app.callback([&a] { run(a); });

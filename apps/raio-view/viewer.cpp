@@ -234,11 +234,19 @@ void Viewer::update_title(const SampleStats& s, double frame_ms) {
   window_.set_title(buf);
 }
 
+const std::vector<glm::vec3>& Viewer::shown() {
+  if (o_.display.identity()) return progressive_.mean();
+  shown_ = progressive_.mean();
+  apply_display_transform(shown_, o_.display);
+  return shown_;
+}
+
 void Viewer::screenshot(const std::string& path) {
   RenderResult r;
   r.width = job_.settings.width;
   r.height = job_.settings.height;
-  r.image = progressive_.mean();
+  // As raio render writes the format: linear ones (EXR) untouched, 8-bit ones as shown.
+  r.image = check_output_path(path, {}).linear ? progressive_.mean() : shown();
   write_image(path, r, {});
   report("screenshot " + path + " (" + std::to_string(progressive_.samples()) + " spp, " + devices_text() + ")");
 }
@@ -270,7 +278,7 @@ void Viewer::run() {
     if (rendering || presented_samples != progressive_.samples() || scripted || ms_since(last_present) > 250.0) {
       const bool final_frame = scripted && frames + 1 == o_.frames;
       const auto p0 = Clock::now();
-      presenter_->present(progressive_.mean(), final_frame);
+      presenter_->present(shown(), final_frame);
       const double present_ms = ms_since(p0);
       last_present = Clock::now();
       presented_samples = progressive_.samples();

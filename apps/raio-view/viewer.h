@@ -11,6 +11,7 @@
 #include "backend_choice.h"
 #include "camera_controller.h"
 #include "config.h"
+#include "engine/display_transform.h"
 #include "engine/renderer.h"
 #include "engine/tile_scheduler.h"
 #include "presenter.h"
@@ -22,7 +23,8 @@ namespace raio::view {
 struct ViewOptions {
   std::string scene = "paper:f9";
   app::BackendRequest backend;
-  RenderSettings settings;  // width, height, spp (target), depth, camera, seed
+  RenderSettings settings;  // width, height, spp (target), depth, camera, seed, sky
+  DisplayTransform display;  // --exposure, --tonemap: the window and PNG screenshots (EXR stays linear)
   std::uint32_t frames = 0;  // scripted mode when > 0
   std::string screenshot;    // scripted mode's output
   std::vector<std::pair<std::uint32_t, int>> keys;  // scripted key presses: (frame, GLFW key)
@@ -49,6 +51,9 @@ class Viewer {
   void update_title(const SampleStats& s, double frame_ms);
   void screenshot(const std::string& path);
   void report(const std::string& line) const;
+  // The mean as an 8-bit image shows it: after the display transform (the mean itself when
+  // that is the identity).
+  const std::vector<glm::vec3>& shown();
 
   ViewOptions o_;
   RenderSettings live_;  // o_.settings with the keys' changes (kind, depth)
@@ -67,6 +72,7 @@ class Viewer {
   std::map<std::string, std::uint64_t> loaded_;  // device -> job generation it holds
   std::uint64_t generation_ = 0;
   int shots_ = 0;
+  std::vector<glm::vec3> shown_;
 };
 
 }  // namespace raio::view

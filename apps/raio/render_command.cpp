@@ -25,6 +25,7 @@
 #include "engine/stats_json.h"
 #include "engine/temp_file.h"
 #include "log.h"
+#include "look_options.h"
 #include "progress.h"
 #include "scene_source.h"
 #include "stop_signal.h"
@@ -46,10 +47,7 @@ struct RenderOptions {
   std::string print_graph;  // "", text or dot
   std::string balance = "guided";
   bool allow_external_uris = false;
-  std::string ambient;     // grey level, R,G,B or env
-  std::string background;  // R,G,B or a grey level
-  std::string tonemap = "clamp";
-  float exposure = 0.0f;
+  LookOptions look;  // --ambient, --background, --environment*, --exposure, --tonemap
   int scene_index = -1;
   bool no_textures = false;
   std::string look_at;      // EX,EY,EZ,TX,TY,TZ[,UX,UY,UZ]
@@ -61,26 +59,6 @@ struct RenderOptions {
   bool crops_from_stdin = false;
   OutputOptions image;  // --bit-depth, --exr-type
 };
-
-// "v" or "r,g,b": finite numbers, for colour options.
-glm::vec3 parse_color(const std::string& text, const char* flag) {
-  std::vector<float> v;
-  std::size_t at = 0;
-  while (at <= text.size()) {
-    const std::size_t comma = text.find(',', at);
-    const std::string part = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
-    char* end = nullptr;
-    const float f = std::strtof(part.c_str(), &end);
-    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f))
-      throw UsageError(flag, "'" + text + "' is not a number or R,G,B");
-    v.push_back(f);
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
-  if (v.size() == 1) return glm::vec3(v[0]);
-  if (v.size() != 3) throw UsageError(flag, "'" + text + "' must be one number or three (R,G,B)");
-  return glm::vec3(v[0], v[1], v[2]);
-}
 
 // The crop as the renderer's region (empty: the whole frame).
 PixelRect crop_region(const RenderOptions& o, const RenderSettings& s) {
@@ -130,16 +108,7 @@ void run(const RenderOptions& o) {
   s.method = parse_choice(o.intersect, "--intersect", {"watertight", "mt-epsilon"}, parse_intersect_method);
   s.accel = parse_choice(o.accel, "--accel", {"auto", "bvh", "list"}, parse_accel);
   s.aov = !o.aov.empty();
-  if (o.ambient == "env")
-    s.ambient_from_environment = true;
-  else if (!o.ambient.empty())
-    s.ambient = parse_color(o.ambient, "--ambient");
-  if (!o.background.empty()) s.background = parse_color(o.background, "--background");
-  DisplayTransform display;
-  display.tonemap = parse_tonemap(o.tonemap);
-  if (!std::isfinite(o.exposure) || std::abs(o.exposure) > 64.0f)
-    throw UsageError("--exposure", "must be a finite number of stops in [-64, 64]");
-  display.exposure = o.exposure;
+  const DisplayTransform display = apply_look_options(o.look, s);
   if (!o.look_at.empty()) s.view = parse_look_at(o.look_at);
   s.view.fov_deg = o.fov;
   if (!std::isfinite(o.time_limit) || o.time_limit < 0.0 || o.time_limit > 1e9)
@@ -329,21 +298,7 @@ void add_render_command(CLI::App& app) {
   complete_files(cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON"));
   complete_choices(cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(','),
                    {"depth", "normal", "albedo", "primid"});
-  cmd->add_option("--ambient", o->ambient,
-                  "Ambient light of the paper's model: a grey level, R,G,B, or env (the environment's mean)");
-  cmd->add_option("--background", o->background, "Radiance seen where rays miss: R,G,B or a grey level (default 0)");
-  complete_files(cmd->add_option("--environment", o->settings.environment,
-                                 "Equirectangular environment (EXR, HDR, ...) seen by camera and mirror rays that miss"));
-  cmd->add_option("--environment-rotation", o->settings.environment_rotation, "Environment rotation about +Y, degrees")
-      ->capture_default_str();
-  cmd->add_option("--environment-scale", o->settings.environment_scale, "Environment radiance multiplier")
-      ->capture_default_str();
-  cmd->add_option("--exposure", o->exposure, "Exposure in stops (EV) for PNG output; EXR stays linear")
-      ->capture_default_str();
-  complete_choices(
-      cmd->add_option("--tonemap", o->tonemap, "PNG tone mapping: clamp, pbr-neutral (Khronos PBR Neutral) or agx")
-          ->capture_default_str(),
-      {"clamp", "pbr-neutral", "agx"});
+  add_look_options(*cmd, o->look);
   cmd->add_flag("--no-textures", o->no_textures, "Ignore glTF textures: materials keep their factors");
   cmd->add_option("--scene", o->scene_index, "Scene of a multi-scene glTF file (-1: its default scene)")
       ->capture_default_str();
