@@ -17,7 +17,10 @@ double FrameStats::mrays_per_s() const {
   return double(primary_rays + shadow_rays + reflection_rays) / (frame_ms * 1e3);
 }
 
-RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
+namespace {
+
+// The settings and the camera (throws on a bad --camera index before the scene is fitted).
+RenderJob job_with_camera(const Scene& scene, const RenderSettings& settings) {
   validate(settings);
   RenderJob job;
   job.settings = settings;
@@ -37,7 +40,13 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   desc = apply_camera_override(desc, settings.view);
   job.camera_name = desc.name;
   job.camera = make_camera(desc, settings.width, settings.height);
-  job.prepared = prepare_scene(scene, settings.accel);
+  return job;
+}
+
+// The fitted scene, with what the settings add to it: the sky and, without lights, one light.
+void add_prepared(RenderJob& job, const Scene& scene, PreparedScene prepared) {
+  const RenderSettings& settings = job.settings;
+  job.prepared = std::move(prepared);
   if (settings.accel == Accel::auto_select) job.notes.push_back("acceleration: " + job.prepared.accel_reason);
   const glm::vec3 env_mean = setup_sky(job.prepared, settings);
   if (settings.ambient_from_environment) {
@@ -52,6 +61,19 @@ RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
   if (job.prepared.lights.size() > gpu::RAIO_MAX_LIGHTS)
     throw Error(scene.source, std::to_string(job.prepared.lights.size()) + " lights; at most " +
                                   std::to_string(gpu::RAIO_MAX_LIGHTS) + " are supported");
+}
+
+}  // namespace
+
+RenderJob make_render_job(const Scene& scene, const RenderSettings& settings) {
+  RenderJob job = job_with_camera(scene, settings);
+  add_prepared(job, scene, prepare_scene(scene, settings.accel));
+  return job;
+}
+
+RenderJob make_render_job(const Scene& scene, const RenderSettings& settings, PreparedScene prepared) {
+  RenderJob job = job_with_camera(scene, settings);
+  add_prepared(job, scene, std::move(prepared));
   return job;
 }
 

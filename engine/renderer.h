@@ -89,6 +89,9 @@ struct RenderResult {
 // Validates settings, chooses the camera (throws on a bad --camera index), adds the default
 // light when the scene has none, builds the acceleration structure.
 RenderJob make_render_job(const Scene& scene, const RenderSettings& settings);
+// The same over `prepared` = prepare_scene(scene, settings.accel) made before: a front end
+// that renders one scene many times (the Python module) builds its acceleration structure once.
+RenderJob make_render_job(const Scene& scene, const RenderSettings& settings, PreparedScene prepared);
 
 // Receives the finished image in order: mean radiance and (with settings.aov) AOVs for pixels
 // first_pixel, first_pixel + 1, ... of the region (row-major from its top), one band of whole

@@ -7,6 +7,7 @@
 
 #include "engine/camera_override.h"
 #include "engine/error.h"
+#include "look_options.h"
 
 namespace py = pybind11;
 
@@ -84,6 +85,7 @@ void apply_camera(const py::object& camera, RenderSettings& s) {
 
 glm::vec3 to_color(const py::object& value, const char* flag) {
   if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) return glm::vec3(value.cast<float>());
+  if (py::isinstance<py::str>(value)) return app::parse_color(value.cast<std::string>(), flag);  // "R,G,B" as the CLI takes it
   return to_vec3(value, flag, flag);
 }
 
@@ -114,6 +116,18 @@ std::string to_device_list(const py::object& value) {
   for (const auto& item : to_names(value, "--backend")) list += (list.empty() ? "" : ",") + item;
   return list;
 }
+
+std::optional<std::string> to_box(const py::object& value, const char* flag) {
+  if (value.is_none()) return std::nullopt;
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (!py::isinstance<py::sequence>(value))
+    throw UsageError(flag, "must be four numbers or raio render's comma-separated text");
+  std::string text;
+  for (const auto& item : value.cast<py::sequence>()) text += (text.empty() ? "" : ",") + std::string(py::str(item));
+  return text;
+}
+
+py::array display_array(Rendered& r) { return plane(r.display, r.height, r.width, 3); }
 
 py::dict to_arrays(Rendered& r, const std::vector<std::string>& aov) {
   py::dict out;

@@ -3,9 +3,11 @@
 // JSON to dicts and lists.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include "render_request.h"
@@ -27,7 +29,12 @@ glm::vec3 to_color(const pybind11::object& value, const char* flag);
 std::vector<std::string> to_names(const pybind11::object& value, const char* flag);
 std::string to_device_list(const pybind11::object& value);
 
+// crop= / crop_window=: None, raio render's text, or four numbers (joined into that text, so
+// the CLI's parser and its messages decide).
+std::optional<std::string> to_box(const pybind11::object& value, const char* flag);
+
 pybind11::dict to_arrays(Rendered& r, const std::vector<std::string>& aov);
+pybind11::array display_array(Rendered& r);  // uint8 H x W x 3
 pybind11::object to_python(const nlohmann::json& j);
 
 }  // namespace raio::python

@@ -8,11 +8,14 @@
 #include <chrono>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "conversions.h"
 #include "engine/error.h"
 #include "engine/version.h"
+#include "look_options.h"
+#include "render_cache.h"
 #include "render_request.h"
 #include "scene_source.h"
 #include "suggest.h"
@@ -36,7 +39,11 @@ const char* kModuleDoc = R"doc(Raio, a hybrid ray tracer (Vulkan compute and a m
 
 A scene is loaded once and can be rendered any number of times, with any settings, from any
 thread: the image of a render equals `raio render` with the same options (EXR output) bit for
-bit. The GIL is released while a scene loads and while it renders; Ctrl-C stops a render after
+bit. A render keeps what it built for the next one: the acceleration structure (rebuilt when
+accel= changes), the devices (remade when backend=, threads=, device= or validation= change)
+and the devices' copy of the scene (uploaded again when the background, the environment or
+the lights change); stats["reused"] says which were reused. Renders running at once from
+several threads each get their own (only one of them keeps its work). The GIL is released while a scene loads and while it renders; Ctrl-C stops a render after
 the sample pass in flight and raises KeyboardInterrupt.
 
 camera= chooses the view:
@@ -69,7 +76,16 @@ depth (mirror bounces), seed, backend (a device list such as "cpu", "vulkan", "c
 "vulkan:0", "all", "auto", or a list of items), threads (the CPU device's; 0: all), device (the
 Vulkan device `vulkan` means), validation, aov, camera (see the module's help), intersect
 ("watertight", "mt-epsilon"), accel ("auto", "bvh", "list"), balance ("guided", "slabs"),
-ambient and background (a number or R, G, B), time_limit (seconds; 0: none).)doc";
+ambient (a number, R, G, B, or "env": the environment's mean) and background (a number or
+R, G, B), environment (an equirectangular image file), environment_rotation (degrees about +Y),
+environment_scale, time_limit (seconds; 0: none), crop ((X0, Y0, X1, Y1) pixels of the full
+frame, half-open, or raio render's "X0,Y0,X1,Y1") and crop_window ((FX0, FX1, FY0, FY1), pbrt's
+normalised form): the arrays then hold the crop's pixels only, as raio render's file does.
+
+exposure (EV stops) and tonemap ("clamp", "pbr-neutral", "agx") are raio render's display
+transform for 8-bit files: images["display"] (uint8 H x W x 3, sRGB) holds the bytes
+`raio render -o x.png` writes with them. It is there when display=True, or with display=None
+(the default) when exposure or tonemap is not the default. "beauty" stays linear, as EXR does.)doc";
 
 PyObject* g_error = nullptr;
 PyObject* g_usage_error = nullptr;
@@ -92,16 +108,35 @@ void warn(const std::string& text) {
   if (PyErr_WarnEx(g_warning, text.c_str(), 1) < 0) throw py::error_already_set();
 }
 
+// The cache one render at a time uses: taken out for a render, given back after it (a render
+// that finds it taken works without, as every render did before it existed).
+struct CacheSlot {
+  std::mutex mutex;
+  std::unique_ptr<RenderCache> cache;
+  std::unique_ptr<RenderCache> take() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return cache ? std::move(cache) : std::make_unique<RenderCache>();
+  }
+  void give_back(std::unique_ptr<RenderCache>& c) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!cache) cache = std::move(c);
+  }
+};
+
 class PyScene {
  public:
-  explicit PyScene(raio::Scene scene) : scene_(std::make_shared<const raio::Scene>(std::move(scene))) {}
+  explicit PyScene(raio::Scene scene)
+      : scene_(std::make_shared<const raio::Scene>(std::move(scene))), slot_(std::make_shared<CacheSlot>()) {}
   const raio::Scene& scene() const { return *scene_; }
 
   py::tuple render(long long width, std::optional<long long> height, long long spp, long long depth, long long seed,
                    const py::object& backend, long threads, const std::string& device, bool validation,
                    const py::object& aov, const py::object& camera, const std::string& intersect,
                    const std::string& accel, const std::string& balance, const py::object& ambient,
-                   const py::object& background, double time_limit) const {
+                   const py::object& background, double time_limit, const py::object& crop,
+                   const py::object& crop_window, const py::object& environment, float environment_rotation,
+                   float environment_scale, float exposure, const std::string& tonemap,
+                   const py::object& display) const {
     RenderRequest r;
     raio::RenderSettings& s = r.settings;
     s.width = to_u32(width, "--width", 1, raio::kMaxImageSide);
@@ -114,8 +149,18 @@ class PyScene {
     s.method = raio::app::parse_choice(intersect, "--intersect", {"watertight", "mt-epsilon"},
                                        raio::parse_intersect_method);
     s.accel = raio::app::parse_choice(accel, "--accel", {"auto", "bvh", "list"}, raio::parse_accel);
-    if (!ambient.is_none()) s.ambient = to_color(ambient, "--ambient");
+    if (py::isinstance<py::str>(ambient) && ambient.cast<std::string>() == "env")
+      s.ambient_from_environment = true;
+    else if (!ambient.is_none())
+      s.ambient = to_color(ambient, "--ambient");
     if (!background.is_none()) s.background = to_color(background, "--background");
+    if (!environment.is_none()) s.environment = py::str(py::module_::import("os").attr("fspath")(environment));
+    s.environment_rotation = environment_rotation;
+    s.environment_scale = environment_scale;
+    r.display = raio::app::display_transform(exposure, tonemap);
+    r.display_image = display.is_none() ? !r.display.identity() : display.cast<bool>();
+    r.crop = to_box(crop, "--crop");
+    r.crop_window = to_box(crop_window, "--crop-window");
     apply_camera(camera, s);
     r.backend.backend = to_device_list(backend);
     raio::validate_threads(threads, "--threads");  // before it narrows to the request's int
@@ -134,7 +179,14 @@ class PyScene {
     {
       py::gil_scoped_release no_gil;
       auto scene = scene_;
-      auto job = std::async(std::launch::async, [&r, &stop, scene] { return render_scene(*scene, r, stop); });
+      std::unique_ptr<RenderCache> cache = slot_->take();
+      struct GiveBack {  // however the render ends, once it has (the future is waited for below)
+        CacheSlot& slot;
+        std::unique_ptr<RenderCache>& cache;
+        ~GiveBack() { slot.give_back(cache); }
+      } give_back{*slot_, cache};
+      RenderCache& c = *cache;
+      auto job = std::async(std::launch::async, [&r, &stop, scene, &c] { return render_scene(*scene, r, stop, c); });
       while (job.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
         if (interrupted) continue;
         py::gil_scoped_acquire gil;
@@ -156,11 +208,13 @@ class PyScene {
     if (interrupted) throw py::error_already_set();
     for (const auto& w : out.warnings) warn(w);
     py::dict images = to_arrays(out, r.aov);
+    if (r.display_image) images["display"] = display_array(out);
     return py::make_tuple(images, to_python(out.stats));
   }
 
  private:
   std::shared_ptr<const raio::Scene> scene_;
+  std::shared_ptr<CacheSlot> slot_;
 };
 
 PyScene load(const py::object& path, bool allow_external_uris, int scene_index, bool textures) {
@@ -238,7 +292,10 @@ PYBIND11_MODULE(raio, m) {
            py::arg("backend") = "auto", py::arg("threads") = 0, py::arg("device") = "", py::arg("validation") = false,
            py::arg("aov") = py::none(), py::arg("camera") = py::none(), py::arg("intersect") = "watertight",
            py::arg("accel") = "auto", py::arg("balance") = "guided", py::arg("ambient") = py::none(),
-           py::arg("background") = py::none(), py::arg("time_limit") = 0.0);
+           py::arg("background") = py::none(), py::arg("time_limit") = 0.0, py::arg("crop") = py::none(),
+           py::arg("crop_window") = py::none(), py::arg("environment") = py::none(),
+           py::arg("environment_rotation") = 0.0f, py::arg("environment_scale") = 1.0f, py::arg("exposure") = 0.0f,
+           py::arg("tonemap") = "clamp", py::arg("display") = py::none());
 
   m.def("load", &load,
         "Load a scene: a .gltf or .glb file (a str or os.PathLike), or a built-in name (paper:f8, paper:f9, "
