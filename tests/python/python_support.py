@@ -77,3 +77,43 @@ def box_textured():
     d = assets_dir()
     path = d and os.path.join(d, "BoxTextured", "glTF-Binary", "BoxTextured.glb")
     return path if path and os.path.isfile(path) else None
+
+
+def write_environment(path, width=64, height=32):
+    """An equirectangular EXR whose texels vary in both directions (peaks of 4, so exposure and
+    tone mapping change the 8-bit codes)."""
+    y, x = np.mgrid[0:height, 0:width]
+    px = np.stack([0.4 * ((x * 7 + y * 3 + c * 5) % 11) for c in range(3)], axis=-1).astype(np.float32)
+    out = oiio.ImageOutput.create(str(path))
+    assert out and out.open(str(path), oiio.ImageSpec(width, height, 3, "float")), oiio.geterror()
+    assert out.write_image(px)
+    out.close()
+    return path
+
+
+def read_png(path):
+    """The 8-bit codes of a PNG raio render wrote, H x W x 3 uint8."""
+    inp = oiio.ImageInput.open(str(path))
+    assert inp, oiio.geterror()
+    spec = inp.spec()
+    px = np.asarray(inp.read_image(0, 0, 0, 3, "uint8")).reshape(spec.height, spec.width, 3)
+    inp.close()
+    return px
+
+
+def write_unlit_triangle(path):
+    """A glTF file of one triangle, no lights and no camera: a render adds a light placed from
+    the camera (engine/camera_setup.cpp), so the camera decides the scene the devices hold."""
+    import base64
+    import json
+    import struct
+    data = struct.pack("<9f", -1, -1, 0, 1, -1, 0, 0, 1, 0)
+    gltf = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                           "min": [-1, -1, 0], "max": [1, 1, 0]}],
+            "bufferViews": [{"buffer": 0, "byteLength": len(data)}],
+            "buffers": [{"byteLength": len(data),
+                         "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}]}
+    path.write_text(json.dumps(gltf))
+    return path

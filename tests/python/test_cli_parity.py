@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import raio
-from python_support import AOVS, SOURCE, assert_same_as_exr, box_textured, cli, read_exr
+from python_support import (AOVS, SOURCE, assert_same_as_exr, box_textured, cli, read_exr, read_png,
+                            write_environment)
 
 MIRROR_ROOM = os.path.join(SOURCE, "scenes", "mirror_room.gltf")
 SCENES = ["paper:f9", MIRROR_ROOM, pytest.param(box_textured(), marks=pytest.mark.skipif(
@@ -82,3 +83,47 @@ def test_camera_index_equals_cli_camera(tmp_path, loaded):
     images, _ = scene.render(width=32, height=24, backend="cpu", aov=AOVS, camera=0)
     exr = cli_exr(tmp_path, MIRROR_ROOM, "cpu", "--width", 32, "--height", 24, "--camera", 0)
     assert_same_as_exr(images, exr)
+
+
+@pytest.mark.parametrize("backend", ["cpu", "vulkan"])
+def test_environment_and_crop_equal_cli_exr(tmp_path, loaded, backend):
+    """environment= (rotated, scaled, lighting the ambient term) and crop= are --environment,
+    --environment-rotation, --environment-scale, --ambient env and --crop: the crop's pixels
+    alone, bit for bit the CLI's EXR (its data window)."""
+    env = write_environment(tmp_path / "env.exr")
+    look = dict(environment=env, environment_rotation=30.0, environment_scale=1.5, ambient="env")
+    images, stats = loaded(MIRROR_ROOM).render(width=48, height=36, spp=2, backend=backend, aov=AOVS,
+                                               validation=backend == "vulkan", crop=(5, 3, 41, 30), **look)
+    assert images["beauty"].shape == (27, 36, 3)
+    assert stats["crop"] == {"x0": 5, "y0": 3, "x1": 41, "y1": 30}
+    exr = cli_exr(tmp_path, MIRROR_ROOM, backend, "--width", 48, "--height", 36, "--spp", 2, "--crop", "5,3,41,30",
+                  "--environment", env, "--environment-rotation", 30, "--environment-scale", 1.5, "--ambient", "env")
+    assert_same_as_exr(images, exr)
+    # The environment is what misses see: not the black of a render without it.
+    plain, _ = loaded(MIRROR_ROOM).render(width=48, height=36, spp=2, backend="cpu", crop=(5, 3, 41, 30))
+    assert not np.array_equal(plain["beauty"], images["beauty"])
+
+
+def test_crop_window_equals_cli_exr(tmp_path, loaded):
+    images, _ = loaded("paper:f9").render(width=40, height=30, backend="cpu", aov=AOVS, crop_window=(0.1, 0.6, 0.25, 1.0))
+    exr = cli_exr(tmp_path, "paper:f9", "cpu", "--width", 40, "--height", 30, "--crop-window", "0.1,0.6,0.25,1.0")
+    assert_same_as_exr(images, exr)
+
+
+@pytest.mark.parametrize("tonemap", ["clamp", "pbr-neutral", "agx"])
+def test_display_equals_cli_png(tmp_path, loaded, tonemap):
+    """exposure= and tonemap= give images["display"]: the bytes raio render's PNG holds; the
+    beauty stays linear (the EXR's, whatever the tone mapping)."""
+    env = write_environment(tmp_path / "env.exr")
+    args = dict(width=40, height=30, spp=2, backend="cpu", environment=env, exposure=1.0)
+    images, _ = loaded("paper:f9").render(**args, tonemap=tonemap)
+    png = tmp_path / "cli.png"
+    p = cli("paper:f9", "--backend", "cpu", "--width", 40, "--height", 30, "--spp", 2, "--environment", env,
+            "--exposure", 1, "--tonemap", tonemap, "-q", "-o", png)
+    assert p.returncode == 0, p.stderr
+    assert images["display"].dtype == np.uint8 and images["display"].shape == (30, 40, 3)
+    assert np.array_equal(images["display"], read_png(png))
+    linear, _ = loaded("paper:f9").render(**dict(args, exposure=0.0))
+    assert "display" not in linear and np.array_equal(linear["beauty"].view(np.uint32), images["beauty"].view(np.uint32))
+    shown, _ = loaded("paper:f9").render(**dict(args, exposure=0.0), display=True)  # clamp, 0 EV: the plain PNG
+    assert shown["display"].shape == (30, 40, 3) and not np.array_equal(shown["display"], images["display"])

@@ -73,11 +73,28 @@ BAD_RENDERS = [
     (dict(ambient=-1), ["--ambient", "-1"]),
     (dict(background=(0, -1, 0)), ["--background", "0,-1,0"]),
     (dict(time_limit=-1.0), ["--time-limit", "-1"]),
+    (dict(background="red"), ["--background", "red"]),
+    (dict(background="1,2"), ["--background", "1,2"]),
+    (dict(ambient="env"), ["--ambient", "env"]),
+    (dict(environment_scale=-1.0), ["--environment-scale", "-1"]),
+    (dict(environment="{tmp}/none.exr"), ["--environment", "{tmp}/none.exr"]),
+    (dict(environment="{tmp}/junk.exr"), ["--environment", "{tmp}/junk.exr"]),
+    (dict(exposure=100.0), ["--exposure", "100"]),
+    (dict(tonemap="filmic"), ["--tonemap", "filmic"]),
+    (dict(tonemap="agx-punchy"), ["--tonemap", "agx-punchy"]),
+    (dict(crop=(0, 0, 1000, 10)), ["--crop", "0,0,1000,10"]),
+    (dict(crop=(5, 5, 2, 2)), ["--crop", "5,5,2,2"]),
+    (dict(crop=(-1, 0, 2, 2)), ["--crop", "-1,0,2,2"]),
+    (dict(crop="1,2,3"), ["--crop", "1,2,3"]),
+    (dict(crop_window=(0, 2, 0, 1)), ["--crop-window", "0,2,0,1"]),
+    (dict(crop=(0, 0, 4, 4), crop_window=(0, 1, 0, 1)), ["--crop", "0,0,4,4", "--crop-window", "0,1,0,1"]),
 ]
 
 
 @pytest.mark.parametrize("kwargs,args", BAD_RENDERS, ids=[str(k) for k, _ in BAD_RENDERS])
 def test_bad_render_arguments(tmp_path, f9, kwargs, args):
+    (tmp_path / "junk.exr").write_text("not an image")
+    kwargs = {k: v.replace("{tmp}", str(tmp_path)) if isinstance(v, str) else v for k, v in kwargs.items()}
     with pytest.raises(raio.Error) as e:
         f9.render(**kwargs)
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
@@ -88,7 +105,7 @@ def test_bad_render_arguments(tmp_path, f9, kwargs, args):
     assert isinstance(e.value, raio.UsageError) == (code == 2)
     if code == 2:
         assert isinstance(e.value, ValueError)
-    assert e.value.where.startswith("--")
+    assert e.value.where.startswith("--") or e.value.where.startswith(str(tmp_path))
 
 
 def test_values_the_cli_cannot_take():
