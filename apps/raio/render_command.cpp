@@ -30,6 +30,7 @@
 #include "stop_signal.h"
 #include "suggest.h"
 #include "thread_count.h"
+#include "version_text.h"
 
 namespace raio::app {
 namespace {
@@ -200,7 +201,7 @@ void run(const RenderOptions& o) {
   if (o.crops_from_stdin) {
     const nlohmann::json ready = {{"ready", true},          {"load_ms", load_ms},     {"prepare_ms", prepare_ms},
                                   {"width", s.width},       {"height", s.height},     {"cameras", scene.cameras.size()},
-                                  {"triangles", job.triangles}};
+                                  {"triangles", job.triangles}, {"version", version_line("raio")}};
     std::printf("%s\n", ready.dump().c_str());
     std::fflush(stdout);
     serve_crops(job, scheduler, o.aov, display, check_validation, std::cin, stdout, o.image);
