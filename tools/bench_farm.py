@@ -3,10 +3,14 @@
 /work/bin/rbench or on an otherwise idle machine).
 
 For each scene and spp: `raio render --threads T` (the reference), `raio-farm render` on a warm
-LocalCluster of W single-threaded workers (--scheduler) for each tile size, the same with one
-raio process per tile, and `raio-farm --workers W` (the cluster's start-up included). Also the
-scheduler's own cost per task (no-op tasks, and tasks returning tile-sized bytes). Wall times
-are of whole commands; per-task records come from raio-farm's --stats.
+LocalCluster of W single-threaded workers (--scheduler) for each tile size ("farm": the workers'
+resident raio processes kept from the previous command, as a running farm has them), the same
+with the residents ended first ("farm-fresh": the first command for this scene and options),
+with one raio process per tile, and `raio-farm --workers W` (the cluster's start-up included).
+--before FARM adds another raio-farm build (its own raio) on the same cluster and with
+--workers, for a same-sitting comparison. Also the scheduler's own cost per task (no-op tasks,
+and tasks returning tile-sized bytes). Wall times are of whole commands; per-task records
+come from raio-farm's --stats.
 
   /usr/bin/python3 tools/bench_farm.py --raio build/apps/raio/raio --farm build/apps/raio-farm/raio-farm \\
       --scene paper:f9 --spp 1,16 --tiles 64,128,256,512,1024 --rounds 3 --json out.json
@@ -45,6 +49,18 @@ def scheduler_cost(client, n=2000, payload=0):
     return (time.perf_counter() - t0) * 1e3 / n
 
 
+def close_idle_residents():
+    """On a worker: ends its idle resident raio processes (raio-farm's worker state)."""
+    st = sys.modules.get("_raio_farm_worker_state")
+    if st is None:
+        return 0
+    with st.lock:
+        idle, st.idle = st.idle, []
+    for _, r in idle:
+        r.close()
+    return len(idle)
+
+
 def summarize_tasks(stats):
     keys = ("startup_ms", "spawn_ms", "load_ms", "prepare_ms", "render_ms", "write_ms", "read_ms", "roundtrip_ms",
             "task_ms", "queue_ms", "transfer_ms", "stitch_ms", "bytes")
@@ -61,7 +77,8 @@ def summarize_tasks(stats):
     vals = [t["startup_ms"] for t in fresh if "startup_ms" in t]
     if vals:
         out["startup_ms"] = {"median": statistics.median(vals), "sum": sum(vals), "n": len(vals)}
-    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms", "frame_write_ms"):
+    for k in ("cluster_ms", "preflight_ms", "check_ms", "run_ms", "total_ms", "frame_write_ms", "timeline_ms",
+              "warm_up"):
         if k in stats:
             out[k] = stats[k]
     return out
@@ -82,6 +99,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--per-tile", default="256", help="tile sizes also run with --process-per-tile")
     ap.add_argument("--cold", default="256", help="tile sizes also run with --workers (cluster start-up included)")
+    ap.add_argument("--fresh", default="256", help="tile sizes also run with the workers' residents ended first")
+    ap.add_argument("--before", help="another raio-farm launcher to compare in the same sitting (tile 256)")
     ap.add_argument("--scheduler-tasks", type=int, default=2000)
     ap.add_argument("--json", required=True)
     a = ap.parse_args()
@@ -90,6 +109,7 @@ def main():
     tiles = [int(x) for x in a.tiles.split(",")]
     per_tile = [int(x) for x in a.per_tile.split(",") if x]
     cold = [int(x) for x in a.cold.split(",") if x]
+    fresh = [int(x) for x in a.fresh.split(",") if x]
 
     from distributed import Client, LocalCluster
 
@@ -112,15 +132,20 @@ def main():
                     key = (scene, spp, "raio", 0)
                     runs.setdefault(key, []).append(
                         {"wall": timed([a.raio, "render", *common, "--threads", str(a.threads), "-q", "-o", out])})
-                    configs = [("farm", t) for t in tiles] + [("farm-per-tile", t) for t in per_tile] + \
-                              [("farm-cold", t) for t in cold]
+                    # The earlier build ends every idle resident when its command ends: it goes first.
+                    configs = ([("before", 256), ("before-cold", 256)] if a.before else []) + \
+                              [("farm-fresh", t) for t in fresh] + [("farm", t) for t in tiles] + \
+                              [("farm-per-tile", t) for t in per_tile] + [("farm-cold", t) for t in cold]
                     for kind, t in configs:
                         st = os.path.join(work, "stats.json")
-                        cmd = [a.farm, "render", *common, "--tile", str(t), "-q", "-o", out, "--stats", st]
-                        cmd += ["--workers", str(a.workers)] if kind == "farm-cold" else ["--scheduler",
-                                                                                         cluster.scheduler_address]
+                        exe = a.before if kind.startswith("before") else a.farm
+                        cmd = [exe, "render", *common, "--tile", str(t), "-q", "-o", out, "--stats", st]
+                        cmd += ["--workers", str(a.workers)] if kind.endswith("-cold") else ["--scheduler",
+                                                                                             cluster.scheduler_address]
                         if kind == "farm-per-tile":
                             cmd.append("--process-per-tile")
+                        if kind == "farm-fresh":
+                            client.run(close_idle_residents)
                         wall = timed(cmd)
                         with open(st) as f:
                             stats = json.load(f)

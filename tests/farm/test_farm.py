@@ -202,15 +202,17 @@ def test_a_tile_that_keeps_failing_ends_in_one_line_and_no_image(cluster, tmp_pa
 
 
 def test_a_flaky_worker_is_retried_elsewhere(cluster, tmp_path):
-    # Fails the first time it is started on this machine (mkdir is atomic), then works.
+    # Fails the first time it is started on this machine (mkdir is atomic), then works. One
+    # process per tile, so the failing start is a tile's (resident raio start in the warm-up:
+    # test_a_resident_that_fails_to_start_in_the_warm_up_is_started_again).
     marker = tmp_path / "failed-once"
     flaky = wrapper(tmp_path, "raio-flaky",
                     'if [ "$1" != --version ] && mkdir %s 2>/dev/null; then echo "raio: error: flake" >&2; exit 1; fi\n'
                     'exec %s "$@"\n' % (marker, RAIO))
     common = ["paper:f9", "--width", "50", "--height", "40", "--backend", "cpu"]
     raio(*common, "-o", tmp_path / "ref.png", "-q")
-    farm_ok(cluster, "render", *common, "--tile", "25", "--worker-raio", flaky, "-o", tmp_path / "farm.png",
-            "--stats", tmp_path / "s.json")
+    farm_ok(cluster, "render", *common, "--tile", "25", "--process-per-tile", "--worker-raio", flaky,
+            "-o", tmp_path / "farm.png", "--stats", tmp_path / "s.json")
     assert marker.exists()
     s = stats_of(tmp_path / "s.json")
     assert s["retried"] == 1
@@ -221,13 +223,108 @@ def test_a_flaky_worker_is_retried_elsewhere(cluster, tmp_path):
     assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
 
 
-def test_a_worker_with_another_raio_version_is_refused(cluster, tmp_path):
-    other = wrapper(tmp_path, "raio-other", 'if [ "$1" = --version ]; then echo "raio 0.0.9 (git 0123456789ab)"; exit 0; fi\n'
-                                            'exec %s "$@"\n' % RAIO)
-    p = farm("render", "paper:f9", "--width", "40", "--height", "30", "--worker-raio", other,
+def other_version(tmp_path):
+    """A raio that names another version both ways a worker learns it: `--version` and the
+    ready line of a resident (`--crops-from-stdin`)."""
+    fake = "raio 0.0.9 (git 0123456789ab)"
+    return wrapper(tmp_path, "raio-other",
+                   'if [ "$1" = --version ]; then echo "%s"; exit 0; fi\n'
+                   '%s "$@" | sed -u \'s/"version":"[^"]*"/"version":"%s"/\'\n' % (fake, RAIO, fake))
+
+
+@pytest.mark.parametrize("per_tile", [False, True])
+def test_a_worker_with_another_raio_version_is_refused(cluster, tmp_path, per_tile):
+    other = other_version(tmp_path)
+    extra = ["--process-per-tile"] if per_tile else []
+    p = farm("render", "paper:f9", "--width", "40", "--height", "30", "--worker-raio", other, *extra,
              "-o", tmp_path / "farm.png", "--scheduler", cluster.address)
     assert_one_line_error(p, "worker tcp://", "raio 0.0.9 (git 0123456789ab)", "refused", "two renderer versions")
     assert not (tmp_path / "farm.png").exists()
+
+
+def resident_raios(cluster, word=None):
+    """{pid: worker address} of the resident raio processes the workers run now (whose
+    command line has word, if given)."""
+    out = {}
+    for addr, wpid in cluster.pids().items():
+        for name in os.listdir("/proc"):
+            if not name.isdigit():
+                continue
+            try:
+                with open("/proc/%s/stat" % name) as f:
+                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+                with open("/proc/%s/cmdline" % name, "rb") as f:
+                    cmd = f.read().split(b"\0")
+            except (OSError, ValueError):
+                continue
+            if ppid == wpid and b"--crops-from-stdin" in cmd and (word is None or word.encode() in cmd):
+                out[int(name)] = addr
+    return out
+
+
+def test_residents_outlive_the_command_and_serve_the_next_one(cluster, tmp_path):
+    # The second command with the same scene and options finds both workers' residents
+    # started: no raio process starts, no scene is loaded again, and the image is the same.
+    cluster.wait_for_two()
+    common = ["paper:f9", "--width", "96", "--height", "64", "--spp", "2", "--aov", "depth", "--backend", "cpu",
+              "--seed", "4711"]
+    raio(*common, "-o", tmp_path / "ref.exr", "-q")
+    farm_ok(cluster, "render", *common, "--tile", "32", "-o", tmp_path / "a.exr", "--stats", tmp_path / "a.json")
+    first = resident_raios(cluster, "4711")
+    assert sorted(first.values()) == sorted(cluster.pids())  # one per worker, kept
+    farm_ok(cluster, "render", *common, "--tile", "48", "-o", tmp_path / "b.exr", "--stats", tmp_path / "b.json")
+    assert resident_raios(cluster, "4711") == first
+    b = stats_of(tmp_path / "b.json")
+    assert all(not w["fresh_process"] for w in b["warm_up"].values())
+    assert all(not t["fresh_process"] for t in b["tasks"])
+    for out in ("a.exr", "b.exr"):
+        assert_same_image(tmp_path / "ref.exr", tmp_path / out)
+
+
+def test_a_resident_killed_mid_tile_is_retried_and_the_frame_completes(cluster, tmp_path):
+    cluster.wait_for_two()
+    raio(*SLOW, "--seed", "8642", "-o", tmp_path / "ref.exr", "-q")
+    p = subprocess.Popen([FARM, "render", *SLOW, "--seed", "8642", "--tile", "20", "-o", str(tmp_path / "farm.exr"),
+                          "--stats", str(tmp_path / "s.json"), "--scheduler", cluster.address],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        addr, _ = processing_tile(cluster)
+        end = time.time() + 60
+        victims = []
+        while not victims and time.time() < end:
+            victims = [pid for pid, a in resident_raios(cluster, "8642").items() if a == addr]
+            time.sleep(0.02)
+        assert victims, "no resident raio on the worker rendering a tile"
+        os.kill(victims[0], signal.SIGKILL)
+        out, err = p.communicate(timeout=300)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 0, err
+    assert_same_image(tmp_path / "ref.exr", tmp_path / "farm.exr")
+    s = stats_of(tmp_path / "s.json")
+    assert s["retried"] >= 1
+    assert any(f["worker"] == addr and "status -9" in f["message"] for f in s["failures"]), s["failures"]
+    assert sum(w["tiles"] for w in s["workers"].values()) == 48
+
+
+def test_a_resident_that_fails_to_start_in_the_warm_up_is_started_again(cluster, tmp_path):
+    # The warm-up's resident fails on one worker (the first start on this machine); its
+    # tiles start their own, and nothing is lost or retried.
+    marker = tmp_path / "failed-once"
+    flaky = wrapper(tmp_path, "raio-flaky",
+                    'if [ "$1" != --version ] && mkdir %s 2>/dev/null; then echo "raio: error: flake" >&2; exit 1; fi\n'
+                    'exec %s "$@"\n' % (marker, RAIO))
+    common = ["paper:f9", "--width", "50", "--height", "40", "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.png", "-q")
+    cluster.wait_for_two()
+    farm_ok(cluster, "render", *common, "--tile", "10", "--worker-raio", flaky, "-o", tmp_path / "farm.png",
+            "--stats", tmp_path / "s.json")
+    s = stats_of(tmp_path / "s.json")
+    (failed,) = [w for w in s["warm_up"].values() if "resident_error" in w]
+    assert "flake" in failed["resident_error"]
+    assert s["retried"] == 0 and sum(w["tiles"] for w in s["workers"].values()) == 20
+    assert_same_image(tmp_path / "ref.png", tmp_path / "farm.png")
 
 
 def test_a_worker_joining_mid_frame_is_sent_the_scene(cluster, tmp_path):

@@ -22,6 +22,14 @@ def test_every_raio_render_option_is_passed_read_or_refused():
     assert names - raio_options.known() == set(), "raio render options raio-farm does not know"
 
 
+def test_the_farms_aov_names_are_raios():
+    p = run([RAIO, "render", "paper:f8", "--aov", "no-such-aov", "-o", "/nonexistent/x.exr"])
+    assert p.returncode != 0
+    listed = re.search(r"unknown AOV 'no-such-aov' \(([^)]*)\)", p.stderr)
+    assert listed, p.stderr
+    assert tuple(listed.group(1).split(", ")) == raio_options.AOVS
+
+
 # Each case is a whole raio-farm process (about a second): raio's own checks are tested in
 # tests/test_cli*.cpp, so here one of each kind shows the farm passes them on as one line.
 CASES = [

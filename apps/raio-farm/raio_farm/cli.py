@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 from raio_farm import raio_options
@@ -125,6 +126,9 @@ def _aovs(opts):
 
 def check_output(path, aovs):
     ext = os.path.splitext(path)[1].lower()
+    for a in aovs:
+        if a not in raio_options.AOVS:
+            raise FarmError("--aov", "unknown AOV '%s' (%s)" % (a, ", ".join(raio_options.AOVS)))
     if ext not in (".png", ".exr"):
         raise FarmError(path, "unsupported output format '%s' (use .png or .exr)" % ext)
     if aovs and ext != ".exr":
@@ -173,59 +177,129 @@ def _raio_error(stderr, status):
     return errs[-1] if errs else (lines[-1] if lines else "raio exited with status %d" % status)
 
 
+def process_start():
+    """When this process started (time.time()'s clock), from /proc: the interpreter's own
+    start-up and imports are part of a command's cost."""
+    try:
+        with open("/proc/self/stat") as f:
+            ticks = int(f.read().rsplit(")", 1)[1].split()[19])
+        age = time.clock_gettime(time.CLOCK_BOOTTIME) - ticks / os.sysconf("SC_CLK_TCK")
+        return time.time() - age
+    except (OSError, ValueError, IndexError):
+        return time.time()
+
+
 class Preflight:
-    """Two one-pixel raio runs on the client, side by side: the options on a one-triangle scene
-    (every value checked as raio checks it, before any worker sees it) and the scene with the
-    cheapest settings (it loads, the camera exists, how many cameras it has)."""
+    """One raio process on the client, started before anything else: `raio render SCENE
+    options --crops-from-stdin` checks every option exactly as each tile's raio will, loads
+    the scene (with no acceleration structure unless --accel asks for one: nothing is traced)
+    and answers one ready line (image size, cameras, version line); it is given no crop, so
+    it renders nothing."""
 
-    def __init__(self, raio, opts, args, ext):
-        self.dir = tempfile.mkdtemp(prefix="raio-farm-preflight-")
+    def __init__(self, raio, opts, args):
         self.t0 = time.time()
-        opt_cmd = [raio, "render", "paper:f8", *args, "--crop", "0,0,1,1", "--threads", "1", "-q",
-                   "-o", os.path.join(self.dir, "options" + ext)]
-        size = []
-        for name in ("--width", "--height"):
-            v = getattr(opts, "raio" + name.replace("-", "_"))
-            if v is not None:
-                size += [name, v]
-        camera = getattr(opts, "camera", None)
-        scene_cmd = [raio, "render", opts.scene, *size, *(["--camera", camera] if camera is not None else []),
-                     "--accel", "list", "--spp", "1", "--depth", "0", "--backend", "cpu", "--crop", "0,0,1,1",
-                     "--threads", "1", "-o", os.path.join(self.dir, "scene.png"),
-                     "--stats", os.path.join(self.dir, "scene.json")]
-        self.procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-                      for c in (opt_cmd, scene_cmd)]
         self.raio = raio
-        self.version_proc = subprocess.Popen([raio, "--version"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                             text=True)
+        cmd = [raio, "render", opts.scene, *args]
+        camera = getattr(opts, "camera", None)
+        if camera is not None:
+            cmd += ["--camera", camera]
+        if opts.raio__accel is None:
+            cmd += ["--accel", "list"]
+        if opts.raio__backend is None and opts.raio__device is None and not opts.raio__validation:
+            cmd += ["--backend", "cpu"]  # the default probes Vulkan devices; nothing here renders
+        cmd += ["--threads", "1", "--crops-from-stdin"]
+        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                     text=True)
+        self.answer = None
 
-    def version(self):
-        """The client raio's version line, which every worker's raio must print too."""
-        out, err = self.version_proc.communicate()
-        line = out.strip().splitlines()[0] if out.strip() else ""
-        if self.version_proc.returncode != 0 or not line:
-            raise FarmError(self.raio, "'--version' failed: %s" % one_line(err or out))
-        return line
+    def finished(self):
+        return self.proc.poll() is not None
 
     def result(self):
-        """(width, height, cameras in the scene, raio's warnings and notes on the scene)."""
-        errs = [p.communicate()[1] for p in self.procs]
-        self.ms = (time.time() - self.t0) * 1e3
-        for p, err in zip(self.procs, errs):
-            if p.returncode != 0:
-                raise FarmError("", _raio_error(err, p.returncode))
-        with open(os.path.join(self.dir, "scene.json")) as f:
-            scene = json.load(f)
-        notes = [l.strip() for l in errs[1].splitlines()
-                 if l.startswith("raio: warning:") or (l.startswith("raio: note:") and "acceleration:" not in l)]
-        return scene["image"]["width"], scene["image"]["height"], scene["cameras"], notes
+        """(width, height, cameras in the scene, raio's warnings and notes, raio's version line)."""
+        if self.answer is None:
+            line = self.proc.stdout.readline()
+            self.proc.stdin.close()
+            err = self.proc.stderr.read()
+            self.proc.wait()
+            self.ms = (time.time() - self.t0) * 1e3
+            try:
+                ready = json.loads(line) if line.strip() else None
+            except ValueError:
+                ready = None
+            if self.proc.returncode != 0 or not ready or not ready.get("ready"):
+                raise FarmError("", _raio_error(err, self.proc.returncode))
+            notes = [l.strip() for l in err.splitlines()
+                     if l.startswith("raio: warning:") or (l.startswith("raio: note:") and "acceleration:" not in l)]
+            version = ready.get("version") or self._version_line()
+            self.answer = (ready["width"], ready["height"], ready["cameras"], notes, version)
+        return self.answer
+
+    def _version_line(self):
+        # A raio whose ready line names no version (older builds).
+        p = subprocess.run([self.raio, "--version"], capture_output=True, text=True)
+        line = p.stdout.strip().splitlines()[0] if p.stdout.strip() else ""
+        if p.returncode != 0 or not line:
+            raise FarmError(self.raio, "'--version' failed: %s" % one_line(p.stderr or p.stdout))
+        return line
 
     def close(self):
-        for p in self.procs + [self.version_proc]:
-            if p.poll() is None:
-                p.kill()
-                p.wait()
-        shutil.rmtree(self.dir, ignore_errors=True)
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        for f in (self.proc.stdin, self.proc.stdout, self.proc.stderr):
+            try:
+                f.close()
+            except (OSError, ValueError):
+                pass
+
+
+class Connector:
+    """The cluster side of the start, on a thread of its own while the client's preflight
+    runs: connect (or start the LocalCluster), the thread table, the scene sent to the
+    workers that lack it, and one warm-up task per worker that starts its resident raio."""
+
+    def __init__(self, farm_class, opts, workers, bundle, request, warm_args):
+        self.farm = None
+        self.error = None
+        self.times = {}
+        self.thread = threading.Thread(target=self._run, name="raio-farm-connect", daemon=True,
+                                       args=(farm_class, opts, workers, bundle, request, warm_args))
+        self.thread.start()
+
+    def _run(self, farm_class, opts, workers, bundle, request, warm_args):
+        try:
+            self.farm = farm_class(workers=workers, scheduler=opts.scheduler, connect_timeout=opts.connect_timeout)
+            self.times["connected"] = time.time()
+            self.table = self.farm.thread_table()
+            self.ship = self.farm.ship_scene(bundle)
+            self.times["scene_sent"] = time.time()
+            self.request = dict(request, threads_by_worker=self.table)
+            self.warm = self.farm.warm_up(dict(self.request, args=warm_args), sorted(self.table))
+            self.times["warm_up_submitted"] = time.time()
+        except BaseException as e:  # handed to the main thread
+            self.error = e
+
+    def result(self):
+        self.thread.join()
+        if self.error is not None:
+            raise self.error
+        return self.farm
+
+    def abandon(self):
+        """The preflight failed: wait for the thread, then drop whatever it started."""
+        self.thread.join()
+        if self.farm is not None:
+            self.farm.close()
+
+
+def _warm_camera(opts):
+    """The --camera the first frame's tiles get (None: none), for the warm-up's resident; a
+    value the preflight will refuse gets none (the warm-up is then wasted, nothing else)."""
+    if hasattr(opts, "cameras"):
+        first = opts.cameras.split(",")[0]
+        return 0 if first == "all" else (int(first) if first.isdigit() else None)
+    return int(opts.camera) if opts.camera is not None and opts.camera.isdigit() else None
 
 
 def _cameras(opts, count):
@@ -249,8 +323,9 @@ def _cameras(opts, count):
     return out
 
 
-def run(opts):
+def run(opts, t_process=None):
     t_start = time.time()
+    t_process = t_process or t_start
     raio = find_client_raio(opts.raio)
     aovs = _aovs(opts)
     ext = check_output(opts.output.replace("{camera}", "0"), aovs)
@@ -266,17 +341,37 @@ def run(opts):
     args = pass_args(opts, bundle)  # for the workers
     local_args = pass_args(opts)  # for the client's own preflight
 
-    preflight = Preflight(raio, opts, local_args, ext)
+    preflight = Preflight(raio, opts, local_args)
+    connector = None
     farm = None
     log = {"scene": opts.scene, "scene_bytes": bundle.size()}
+    timeline = {"process_start": t_process, "cli_start": t_start, "preflight_started": preflight.t0}
     try:
-        # Dask's import (about a second of CPU) overlaps the preflight's raio processes.
+        # Dask's import (about half a second of CPU) overlaps the preflight's raio.
         from raio_farm.cluster import Farm
+
+        timeline["dask_imported"] = time.time()
+        if preflight.finished():
+            preflight.result()  # a bad option or scene: its error before any cluster work
+        workers = opts.workers
+        if not opts.scheduler and not workers:
+            workers = max(1, len(os.sched_getaffinity(0)))
+        request = {"scene": bundle.task_ref(), "args": args, "worker_raio": opts.worker_raio,
+                   "client_raio": raio, "threads": opts.threads, "resident": not opts.process_per_tile}
+        cam = _warm_camera(opts)
+        connector = Connector(Farm, opts, workers, bundle, request,
+                              args + (["--camera", str(cam)] if cam is not None else []))
+        # OpenImageIO and NumPy load while the workers start their residents.
         from raio_farm.farm import make_frames, render_frames
 
-        # Every mistake in the options or the scene is found here, before any cluster work.
-        version = preflight.version()
-        width, height, ncams, notes = preflight.result()
+        timeline["oiio_imported"] = time.time()
+        try:
+            width, height, ncams, notes, version = preflight.result()
+        except FarmError:
+            connector.abandon()
+            connector = None
+            raise
+        timeline["preflight_done"] = time.time()
         log["version"] = version
         log["preflight_ms"] = preflight.ms
         if opts.crop is not None:
@@ -293,35 +388,37 @@ def run(opts):
             for n in notes:
                 print(n, file=sys.stderr)
 
-        workers = opts.workers
-        if not opts.scheduler and not workers:
-            workers = max(1, len(os.sched_getaffinity(0)))
-        farm = Farm(workers=workers, scheduler=opts.scheduler, connect_timeout=opts.connect_timeout)
+        farm = connector.result()
+        timeline.update(connector.times)
         log["cluster_ms"] = farm.started_ms
-        t0 = time.time()
-        threads_by_worker = farm.check_workers(version, opts.worker_raio, raio)
-        log["check_ms"] = (time.time() - t0) * 1e3
-        sent, sent_bytes, ship_ms = farm.ship_scene(bundle)
+        sent, sent_bytes, ship_ms = connector.ship
         log["scene_ship"] = {"workers": sent, "bytes": sent_bytes, "ms": ship_ms}
+        t0 = time.time()
+        log["warm_up"] = farm.check_versions(connector.warm, version)
+        log["check_ms"] = (time.time() - t0) * 1e3  # waiting for the warm-ups once the preflight is done
+        timeline["workers_checked"] = time.time()
 
-        request = {"scene": bundle.task_ref(), "args": args, "version": version, "worker_raio": opts.worker_raio,
-                   "client_raio": raio, "threads": opts.threads, "threads_by_worker": threads_by_worker,
-                   "resident": not opts.process_per_tile}
+        request = dict(connector.request, version=version)
         job = {"scene": bundle.identity(), "version": version, "args": args, "image": [width, height],
                "tile": opts.tile, "ext": ext}
         frames = make_frames(opts, cameras, width, height, region, ext, job)
         render_frames(farm, opts, frames, request, bundle, log)
-        farm.close_residents()
+        timeline["frames_written"] = time.time()
+        if not opts.scheduler:
+            farm.close_residents()  # the cluster ends with the command; a running one keeps them for the next
         log["total_ms"] = (time.time() - t_start) * 1e3
+        log["timeline_ms"] = {k: (v - t_process) * 1e3 for k, v in sorted(timeline.items(), key=lambda kv: kv[1])}
         if opts.stats:
             _write_stats(opts.stats, log, opts, width, height, region)
         if not opts.quiet:
-            _summary(log, frames, opts, width, height, time.time() - t_start)
+            _summary(log, frames, opts, width, height, time.time() - t_process)
         return 0
     finally:
         preflight.close()
         if farm is not None:
             farm.close()
+        elif connector is not None:
+            connector.abandon()
 
 
 def _write_stats(path, log, opts, width, height, region):
@@ -353,7 +450,7 @@ def _summary(log, frames, opts, width, height, seconds):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     try:
-        return run(parse_args(argv))
+        return run(parse_args(argv), process_start())
     except FarmError as e:
         print("raio-farm: error: %s" % e, file=sys.stderr)
         return 1

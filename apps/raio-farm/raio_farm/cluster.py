@@ -7,6 +7,7 @@ import logging
 import shutil
 import tempfile
 import time
+import uuid
 from urllib.parse import urlsplit
 
 import cloudpickle
@@ -89,27 +90,43 @@ class Farm:
         """Address -> Dask's worker info, as the scheduler sees them now."""
         return dict(self.client.scheduler_info().get("workers", {}))
 
-    def check_workers(self, version, worker_raio, client_raio):
+    def thread_table(self):
+        """{address: threads for raio} for the workers connected now: the cores of each host
+        shared over the task slots of every worker on it."""
+        infos = self.client.run(worker_task.host_info)
+        slots = {}
+        for addr, w in self.workers().items():
+            slots[host_of(addr)] = slots.get(host_of(addr), 0) + int(w.get("nthreads", 1))
+        return {addr: max(1, info["cores"] // max(1, slots.get(host_of(addr), 1))) for addr, info in infos.items()}
+
+    def warm_up(self, request, addresses):
+        """One warm_up task pinned to each worker (they run before any tile queued behind
+        them): each starts its resident raio while the client is still busy."""
+        return {a: self.client.submit(worker_task.warm_up, request, workers=[a], allow_other_workers=False,
+                                      pure=False, key="raio-warm-up-%s" % uuid.uuid4().hex[:12])
+                for a in addresses}
+
+    def check_versions(self, warm, version):
         """Every worker's raio must print the client's version line: a frame stitched from two
-        renderer versions is wrong. Returns {address: threads for raio} for the workers now
-        connected (cores of the host shared over the task slots of every worker on it)."""
-        infos = self.client.run(worker_task.worker_info, worker_raio, client_raio)
-        for addr, info in sorted(infos.items()):
+        renderer versions is wrong. warm: the warm_up futures; returns their answers. A worker
+        that left meanwhile is skipped (Dask runs its tiles elsewhere)."""
+        answers = {}
+        for addr, fut in sorted(warm.items()):
+            try:
+                info = fut.result()
+            except Exception:
+                continue
+            answers[addr] = info
             if "error" in info:
                 raise FarmError("worker " + addr, info["error"])
+            if info.get("status") == "scene_missing":
+                continue  # its tiles ask for the scene again
             if info["version"] != version:
                 raise FarmError("worker " + addr,
                                 "runs '%s' (%s) but the client runs '%s': refused, an image stitched from two renderer "
                                 "versions would be wrong (install the same raio on every worker)"
                                 % (info["version"], info["raio"], version))
-        sched = self.workers()
-        slots = {}
-        for addr, w in sched.items():
-            slots[host_of(addr)] = slots.get(host_of(addr), 0) + int(w.get("nthreads", 1))
-        table = {}
-        for addr, info in infos.items():
-            table[addr] = max(1, info["cores"] // max(1, slots.get(host_of(addr), 1)))
-        return table
+        return answers
 
     def ship_scene(self, bundle, workers=None):
         """Installs the scene on the workers (all, or those named) that lack it; returns

@@ -104,6 +104,11 @@ def raio_version(raio):
     return line
 
 
+def host_info():
+    """For the client's thread table: this worker's address, process and cores."""
+    return {"address": _worker_address(), "pid": os.getpid(), "cores": len(os.sched_getaffinity(0))}
+
+
 def worker_info(worker_raio, client_raio):
     """For the client's start-up check: which raio this worker runs, its version, its cores."""
     info = {"address": _worker_address(), "pid": os.getpid(), "cores": len(os.sched_getaffinity(0))}
@@ -180,6 +185,8 @@ class Resident:
             why = self.error_text() or "raio ended before it was ready (status %s)" % self.proc.returncode
             self.close()
             raise RuntimeError(why)
+        # raio builds whose ready line names no version are asked with --version instead.
+        self.version = self.ready.get("version")
         self.last_used = time.time()
 
     def error_text(self):
@@ -288,6 +295,84 @@ def _threads_for(req):
     return max(1, len(os.sched_getaffinity(0)) // max(1, slots))
 
 
+def _binary_id(raio):
+    """A resident outlives the command that started it: a raio rebuilt at the same path since
+    is a different renderer, so the key names the file's identity, not only its path."""
+    try:
+        st = os.stat(raio)
+        return (st.st_ino, st.st_size, st.st_mtime_ns)
+    except OSError:
+        return None
+
+
+def _task_setup(req):
+    """(raio, scene argument, raio options, threads) for req, or a reply dict (scene_missing)."""
+    raio = choose_raio(req.get("worker_raio"), req.get("client_raio"))
+    scene = req["scene"]
+    args = list(req["args"])
+    if "hash" in scene:
+        if not has_scene(scene["hash"]):
+            return {"status": "scene_missing"}
+        folder = _scene_dir(scene["hash"])
+        scene_arg = os.path.join(folder, scene["main"]) if scene.get("main") else scene["spec"]
+        # Files named by options (--environment FILE) are in the bundle too.
+        args = [a.replace("@raio-farm-bundle@", folder) for a in args]
+    else:
+        scene_arg = scene["spec"]
+    return raio, scene_arg, args, _threads_for(req)
+
+
+def _work_dir():
+    work = os.path.join(_work_root(), "tiles")
+    os.makedirs(work, exist_ok=True)
+    return work
+
+
+def _resident_for(raio, scene_arg, args, threads, work):
+    key = (raio, _binary_id(raio), scene_arg, tuple(args), threads)
+    cmd = [raio, "render", scene_arg, *args, "--threads", str(threads), "-q", "--crops-from-stdin"]
+    resident, fresh = _acquire(key, cmd, work)
+    return key, resident, fresh
+
+
+def _resident_timing(resident, fresh):
+    t = {"fresh_process": fresh}
+    if fresh:
+        t.update(spawn_ms=resident.spawn_ms, load_ms=resident.ready["load_ms"],
+                 prepare_ms=resident.ready["prepare_ms"])
+    return t
+
+
+def warm_up(req):
+    """Run on every worker while the client's preflight runs: starts the resident raio the
+    frame's tiles will use (its scene loaded, its BVH built) and reports the worker's raio
+    version (from the resident's ready line, else `raio --version`). A resident that fails
+    to start is not an error here: the tiles start their own and fail or retry as tiles do."""
+    t_start = time.time()
+    info = {"address": _worker_address(), "pid": os.getpid()}
+    try:
+        setup = _task_setup(req)
+        if isinstance(setup, dict):
+            info["status"] = setup["status"]
+            return info
+        raio, scene_arg, args, threads = setup
+        info["raio"] = raio
+        if req.get("resident", True):
+            try:
+                key, resident, fresh = _resident_for(raio, scene_arg, args, threads, _work_dir())
+                info.update(_resident_timing(resident, fresh))
+                info["version"] = resident.version
+                _release(key, resident)
+            except Exception as e:
+                info["resident_error"] = str(e)
+        if not info.get("version"):
+            info["version"] = raio_version(raio)
+    except Exception as e:
+        info["error"] = str(e)
+    info["ms"] = (time.time() - t_start) * 1e3
+    return info
+
+
 def render_tile(req):
     """req: frame, tile, crop "X0,Y0,X1,Y1", scene {"spec"} or {"hash", "main"}, args (raio
     render options), ext, version (the client's raio --version line), worker_raio,
@@ -296,47 +381,43 @@ def render_tile(req):
     t_start = time.time()
     addr = _worker_address()
     base = {"worker": addr, "pid": os.getpid(), "frame": req["frame"], "tile": req["tile"], "t_start": t_start}
+    resident_mode = req.get("resident", True)
     try:
-        raio = choose_raio(req.get("worker_raio"), req.get("client_raio"))
-        version = raio_version(raio)
+        setup = _task_setup(req)
     except Exception as e:
         return dict(base, status="failed", message=str(e))
-    if version != req["version"]:
+    if isinstance(setup, dict):
+        return dict(base, **setup)
+    raio, scene_arg, args, threads = setup
+
+    def refused(version):
         return dict(base, status="version", message="runs '%s' (%s), the client '%s'" % (version, raio, req["version"]))
 
-    scene = req["scene"]
-    args = list(req["args"])
-    if "hash" in scene:
-        if not has_scene(scene["hash"]):
-            return dict(base, status="scene_missing")
-        folder = _scene_dir(scene["hash"])
-        scene_arg = os.path.join(folder, scene["main"]) if scene.get("main") else scene["spec"]
-        # Files named by options (--environment FILE) are in the bundle too.
-        args = [a.replace("@raio-farm-bundle@", folder) for a in args]
-    else:
-        scene_arg = scene["spec"]
+    if not resident_mode:
+        try:
+            version = raio_version(raio)
+        except Exception as e:
+            return dict(base, status="failed", message=str(e))
+        if version != req["version"]:
+            return refused(version)
 
     base["scene_path"] = scene_arg
-    threads = _threads_for(req)
-    work = os.path.join(_work_root(), "tiles")
-    os.makedirs(work, exist_ok=True)
+    work = _work_dir()
     fd, out = tempfile.mkstemp(prefix="tile-%s-" % req["tile"], suffix=req["ext"], dir=work)
     os.close(fd)
     os.unlink(out)  # raio writes it through its own temporary
     timing = {"threads": threads}
     try:
-        if req.get("resident", True):
-            key = (raio, scene_arg, tuple(args), threads)
-            cmd = [raio, "render", scene_arg, *args, "--threads", str(threads), "-q", "--crops-from-stdin"]
+        if resident_mode:
             try:
-                resident, fresh = _acquire(key, cmd, work)
+                key, resident, fresh = _resident_for(raio, scene_arg, args, threads, work)
+                version = resident.version or raio_version(raio)
             except Exception as e:
                 return dict(base, status="failed", message=str(e))
-            timing["fresh_process"] = fresh
-            if fresh:
-                timing["spawn_ms"] = resident.spawn_ms
-                timing["load_ms"] = resident.ready["load_ms"]
-                timing["prepare_ms"] = resident.ready["prepare_ms"]
+            if version != req["version"]:
+                _release(key, resident)
+                return refused(version)
+            timing.update(_resident_timing(resident, fresh))
             t0 = time.time()
             try:
                 answer = resident.render(req["crop"], out)
