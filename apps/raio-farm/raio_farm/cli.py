@@ -361,10 +361,8 @@ def run(opts, t_process=None):
         cam = _warm_camera(opts)
         connector = Connector(Farm, opts, workers, bundle, request,
                               args + (["--camera", str(cam)] if cam is not None else []))
-        # OpenImageIO and NumPy load while the workers start their residents.
         from raio_farm.farm import make_frames, render_frames
 
-        timeline["oiio_imported"] = time.time()
         try:
             width, height, ncams, notes, version = preflight.result()
         except FarmError:

@@ -14,7 +14,7 @@ from distributed import as_completed
 from raio_farm import worker_task
 from raio_farm.checkpoint import Checkpoint
 from raio_farm.errors import FarmError, one_line
-from raio_farm.images import Canvas, read_tile
+from raio_farm.images import Canvas, preload, read_tile
 from raio_farm.tiles import cut
 
 
@@ -150,6 +150,7 @@ def render_frames(farm, opts, frames, request_base, bundle, log):
 
         for task in tasks:
             submit(task)
+        preload()  # while the first tiles render
         guard = threading.Thread(target=watchdog, name="raio-farm-watchdog", daemon=True)
         guard.start()
         for fut in ac:

@@ -4,16 +4,29 @@ frame-sized buffer, so the stitched image holds exactly the single-machine rende
 
 import os
 import tempfile
-
-import numpy as np
-import OpenImageIO as oiio
+import threading
 
 from raio_farm.errors import FarmError, one_line
+
+# OpenImageIO and NumPy take a third of a second or more to import: they are loaded when the
+# first tile is, or by preload() on a thread while the first tiles render.
+
+
+def _libs():
+    import numpy
+    import OpenImageIO
+
+    return numpy, OpenImageIO
+
+
+def preload():
+    threading.Thread(target=_libs, name="raio-farm-import", daemon=True).start()
 
 
 def read_tile(path, expect_w, expect_h):
     """(channel names, pixels h x w x c in the file's own type: float32 or uint8), plus the
     tile's data window origin in the full image (EXR) or None (PNG)."""
+    np, oiio = _libs()
     inp = oiio.ImageInput.open(path)
     if not inp:
         raise FarmError(path, "cannot read tile: " + one_line(oiio.geterror()))
@@ -40,6 +53,7 @@ class Canvas:
         self.px = None
 
     def paste(self, rect, channels, px):
+        np, _ = _libs()
         if self.px is None:
             self.channels = channels
             self.px = np.zeros((self.region.h, self.region.w, len(channels)), dtype=px.dtype)
@@ -52,6 +66,7 @@ class Canvas:
         """Through an exclusive temporary beside path, renamed onto it once complete. EXR:
         the region is the data window inside the full display window (oiiotool and Nuke place
         it); PNG: the region's pixels."""
+        _, oiio = _libs()
         exr = self.ext == ".exr"
         r = self.region
         spec = oiio.ImageSpec(r.w, r.h, len(self.channels), oiio.FLOAT if exr else oiio.UINT8)

@@ -3,8 +3,6 @@ rules and messages as `raio render --crop` / `--crop-window`)."""
 
 import re
 
-import numpy as np
-
 from raio_farm.errors import FarmError
 
 
@@ -73,6 +71,8 @@ _DECIMAL = re.compile(r"^-?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$")
 
 def parse_crop_window(text, width, height):
     """pbrt's rule, in float32 as raio (and pbrt) compute it: pixels ceil(W * fx0) .. ceil(W * fx1)."""
+    import numpy as np  # only for crop windows: the farm's start need not wait for NumPy
+
     flag = "--crop-window"
     v = []
     for f in _fields(flag, text, "FX0,FX1,FY0,FY1"):
