@@ -381,3 +381,45 @@ def test_a_file_given_to_an_option_is_sent_with_the_scene(cluster, tmp_path):
     want = {"_options/environment/sky.exr": env.read_bytes()}
     for addr, d in cluster.local_dirs().items():
         assert any(copy_of(d, h, want) for h in os.listdir(os.path.join(d, "raio-farm", "scenes")))
+
+
+def farm_processes():
+    """pids of processes that a raio-farm command may start: resident raios, forkservers."""
+    out = set()
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            with open("/proc/%s/cmdline" % name, "rb") as f:
+                cmd = f.read()
+        except OSError:
+            continue
+        if b"--crops-from-stdin" in cmd or b"multiprocessing.forkserver" in cmd:
+            out.add(int(name))
+    return out
+
+
+def test_workers_starts_a_local_cluster_of_its_own_and_leaves_nothing(tmp_path):
+    # --workers 2: the command's own LocalCluster (worker processes forked from a forkserver),
+    # the same image as raio render, and none of its processes left once it has ended.
+    common = ["paper:f9", "--width", "70", "--height", "50", "--spp", "2", "--aov", "normal", "--backend", "cpu"]
+    raio(*common, "-o", tmp_path / "ref.exr", "-q")
+    before = farm_processes()
+    p = subprocess.Popen([FARM, "render", *common, "--tile", "32", "--workers", "2", "-o", str(tmp_path / "farm.exr"),
+                          "--stats", str(tmp_path / "s.json")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    during = set()
+    while p.poll() is None:
+        during |= farm_processes() - before
+        time.sleep(0.05)
+    out, err = p.communicate()
+    assert p.returncode == 0, err
+    assert during, "no resident raio or forkserver was ever seen"
+    assert_same_image(tmp_path / "ref.exr", tmp_path / "farm.exr")
+    s = stats_of(tmp_path / "s.json")
+    assert len(s["warm_up"]) == 2  # one warm-up per worker of its own cluster
+    assert sum(w["tiles"] for w in s["workers"].values()) == 3 * 2
+    end = time.time() + 10
+    while farm_processes() & during and time.time() < end:
+        time.sleep(0.1)
+    assert farm_processes() & during == set()

@@ -341,6 +341,11 @@ def run(opts, t_process=None):
     args = pass_args(opts, bundle)  # for the workers
     local_args = pass_args(opts)  # for the client's own preflight
 
+    if not opts.scheduler:
+        # The LocalCluster's worker processes are forked from one process that has imported
+        # Dask once, instead of each starting Python and importing it again (spawn, Dask's
+        # default): its start takes half the time on two cores. Read when Dask is imported.
+        os.environ.setdefault("DASK_DISTRIBUTED__WORKER__MULTIPROCESSING_METHOD", "forkserver")
     preflight = Preflight(raio, opts, local_args)
     connector = None
     farm = None
