@@ -31,9 +31,13 @@ using Cmd = raio::test::CommandResult;
 using raio::test::line_count;
 Cmd sh(const std::string& cmd) { return raio::test::run_command(cmd); }
 
-// 24-bit depth: lavapipe offers no surface format on a 16-bit Xvfb screen.
+// 24-bit depth: lavapipe offers no surface format on a 16-bit Xvfb screen. The X authority file
+// is ours (-f): without it xvfb-run makes a folder of its own, and its clean-up `rm -r` of that
+// folder failed for about one run in four when raio-view exited at once (exit 5, "problem while
+// cleaning up temporary directory"), hiding raio-view's own status and adding a line.
 Cmd view_in_xvfb(const std::string& args) {
-  return sh("timeout 240 xvfb-run -a -s '-screen 0 1280x1024x24' " + kView + " " + args);
+  return sh("{ a=$(mktemp -d) && timeout 240 xvfb-run -a -f \"$a/Xauthority\" -s '-screen 0 1280x1024x24' " + kView +
+            " " + args + "; rc=$?; rm -rf \"$a\"; exit $rc; }");
 }
 
 // The cross-backend test's tolerance (tests/test_vulkan_cross_backend.cpp), here on the
