@@ -256,8 +256,7 @@ class CpuBackend final : public Backend {
     gpu::ShadowItem* shadows = buf.at<gpu::ShadowItem>(at(g, pid, gpu::RAIO_BIND_SHADOWS));
     gpu::RayItem* out = buf.at<gpu::RayItem>(at(g, pid, gpu::RAIO_BIND_RAYS_OUT));
     const Use* aov_use = g.use_at(pid, gpu::RAIO_BIND_AOV);
-    const bool aov = target.aov && aov_use && writes(aov_use->access) && fp.sample_index == 0 &&
-                     (fp.flags & gpu::RAIO_FLAG_WRITE_AOV);
+    const bool aov = target.aov && aov_use && writes(aov_use->access) && (fp.flags & gpu::RAIO_FLAG_WRITE_AOV);
     ShadeTargets st;
     st.film = target.film;
     st.aov = aov ? target.aov : nullptr;

@@ -26,7 +26,7 @@ std::size_t shade_items(const gpu::SceneView& view, const gpu::FrameParams& fram
     const gpu::HitItem& hit = hits[i];
     const std::size_t px = ray.pixel;
     if (hit.prim == gpu::RAIO_NO_HIT) {
-      if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_miss();
+      if (t.aov && gpu::aov_pending(ray)) gpu::aov_add_escape(scene, t.aov[px], fp, cam, ray);
       if (fp.flags & gpu::RAIO_FLAG_SKY) t.film[px] += glm::vec4(gpu::shade_miss(scene, cam, ray), 0.0f);
       for (std::uint32_t l = 0; l < lights; ++l) {
         gpu::ShadowItem& sh = t.shadows[i * lights + l];
@@ -38,13 +38,12 @@ std::size_t shade_items(const gpu::SceneView& view, const gpu::FrameParams& fram
     }
     gpu::SurfacePoint s = gpu::surface_at(scene, fp, ray, hit);
     if constexpr (Inputs) gpu::apply_shading_inputs(scene, fp.flags, cam, ray, hit, scene.triangles[hit.prim], s);
-    t.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), 0.0f);
+    t.film[px] += glm::vec4(gpu::shade_ambient(scene, fp, ray, s), gpu::film_coverage(ray));
     for (std::uint32_t l = 0; l < lights; ++l) t.shadows[i * lights + l] = gpu::shadow_item(scene, ray, s, l);
-    if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_item(scene, hit, s);
-    if (t.next) {
-      gpu::RayItem r2;
-      if (gpu::reflection_item(scene, fp, ray, s, r2)) t.next[next++] = r2;
-    }
+    gpu::RayItem r2;
+    const bool reflected = t.next && gpu::reflection_item(scene, fp, ray, s, r2);
+    if (t.aov && gpu::aov_add_hit(t.aov[px], fp, cam, ray, hit, s, reflected)) r2.depth |= gpu::RAIO_DEPTH_AOV_PENDING;
+    if (reflected) t.next[next++] = r2;
   }
   return next;
 }

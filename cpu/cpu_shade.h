@@ -1,5 +1,5 @@
 // The CPU raygen and shade stages over a batch. Shade, over rays and their hits: the ambient term into the film, one
-// shadow slot per light (slot = ray * light_count + light), the AOV of camera rays, the mirror
+// shadow slot per light (slot = ray * light_count + light), the AOV terms (stages.h), the mirror
 // rays of the next bounce. The SIMD forms (cpu_shade_lanes.h: 16 items at once with AVX-512, 8
 // with AVX2) shade over SoA lanes with the formulas of kernels/shared/shading.h; every form
 // produces the same bits.
@@ -15,7 +15,7 @@ namespace raio::cpu {
 
 struct ShadeTargets {
   glm::vec4* film = nullptr;           // the device's film, indexed by RayItem.pixel
-  gpu::AovItem* aov = nullptr;         // null: this pass writes no AOV (else camera rays write it), by pixel
+  gpu::AovItem* aov = nullptr;         // null: this pass adds no AOV terms (shared/stages.h), by pixel
   gpu::ShadowItem* shadows = nullptr;  // n * fp.light_count slots
   gpu::RayItem* next = nullptr;        // null: no mirror rays are queued
   const gpu::Camera* camera = nullptr;  // the frame's camera (sky and texture LOD); required

@@ -28,11 +28,11 @@ struct Lanes3 {
   glm::vec3 operator[](int l) const { return glm::vec3(c[0][l], c[1][l], c[2][l]); }
 };
 
-// The one-item form's miss: the AOV of a camera ray, the sky, empty shadow slots.
+// The one-item form's miss: the AOV of a pending ray, the sky, empty shadow slots.
 void miss(const gpu::SceneView& scene, const gpu::FrameParams& fp, const gpu::RayItem& ray, std::size_t i,
           const ShadeTargets& t) {
   const std::size_t px = ray.pixel;
-  if (t.aov && gpu::ray_bounce(ray) == 0) t.aov[px] = gpu::aov_miss();
+  if (t.aov && gpu::aov_pending(ray)) gpu::aov_add_escape(scene, t.aov[px], fp, *t.camera, ray);
   if (fp.flags & gpu::RAIO_FLAG_SKY) t.film[px] += glm::vec4(gpu::shade_miss(scene, *t.camera, ray), 0.0f);
   for (std::uint32_t l = 0; l < fp.light_count; ++l) {
     gpu::ShadowItem& sh = t.shadows[i * fp.light_count + l];
@@ -123,7 +123,7 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
     const Lanes3 ambient(emissive ? thr * (amb * V3(fp.ambient) + em) : thr * amb * V3(fp.ambient));
     for (unsigned m = hit_bits; m; m &= m - 1) {
       const int l = __builtin_ctz(m);
-      t.film[rg[l].pixel] += glm::vec4(ambient[l], 0.0f);
+      t.film[rg[l].pixel] += glm::vec4(ambient[l], gpu::film_coverage(rg[l]));
     }
     for (std::uint32_t li = 0; li < lights; ++li) {
       V3 so, sd, rad;
@@ -150,11 +150,11 @@ std::size_t shade_lanes(const gpu::SceneView& scene, const gpu::FrameParams& fp,
       for (unsigned m = hit_bits; m; m &= m - 1) {
         const int l = __builtin_ctz(m);
         const gpu::SurfacePoint s{p3[l], ng3[l], ns3[l], mats[l], ids[l], scene.materials[mats[l]], 0.0f};
-        if (t.aov && gpu::ray_bounce(rg[l]) == 0) t.aov[rg[l].pixel] = gpu::aov_item(scene, hg[l], s);
-        if (t.next) {
-          gpu::RayItem r2;
-          if (gpu::reflection_item(scene, fp, rg[l], s, r2)) t.next[next++] = r2;
-        }
+        gpu::RayItem r2;
+        const bool reflected = t.next && gpu::reflection_item(scene, fp, rg[l], s, r2);
+        if (t.aov && gpu::aov_add_hit(t.aov[rg[l].pixel], fp, *t.camera, rg[l], hg[l], s, reflected))
+          r2.depth |= gpu::RAIO_DEPTH_AOV_PENDING;
+        if (reflected) t.next[next++] = r2;
       }
     }
   }

@@ -123,7 +123,8 @@ RenderGraph build_frame_graph(const FramePlanOptions& o) {
     shade.uses.push_back({counters, out != kNoBuffer ? Access::append : Access::read, RAIO_BIND_COUNTERS});
     if (o.light_count > 0) shade.uses.push_back({shadows, Access::write, RAIO_BIND_SHADOWS});
     if (out != kNoBuffer) shade.uses.push_back({out, Access::write, RAIO_BIND_RAYS_OUT});
-    if (b == 0 && o.aov) shade.uses.push_back({aov, Access::write, RAIO_BIND_AOV});
+    // Every bounce adds to the AOV sums: mirror rays carry their pixel's albedo and normal on.
+    if (o.aov) shade.uses.push_back({aov, Access::read_write, RAIO_BIND_AOV});
     shade.items_word = std::int32_t(RAIO_COUNTER_RAY_TOTAL + b);
     g.add_pass(counted(shade));
 

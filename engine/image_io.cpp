@@ -17,7 +17,6 @@ namespace raio {
 namespace fs = std::filesystem;
 
 namespace {
-const std::vector<std::string> kAovNames = {"depth", "normal", "albedo", "primid"};
 
 std::string lower_ext(const fs::path& p) {
   std::string e = p.extension().string();
@@ -97,6 +96,17 @@ OIIO::TypeDesc pixel_type(ImageFormat::Pixel p) {
 }
 }  // namespace
 
+const std::vector<std::string>& aov_names() {
+  static const std::vector<std::string> names = {"depth", "z", "normal", "albedo", "primid"};
+  return names;
+}
+
+std::string aov_names_text() {
+  std::string t;
+  for (const auto& n : aov_names()) t += (t.empty() ? "" : ", ") + n;
+  return t;
+}
+
 void check_writable_file(const fs::path& path) { probe_folder(path); }
 
 void check_output_options(const OutputOptions& o) {
@@ -151,9 +161,11 @@ ImageFormat check_output_path(const fs::path& path, const std::vector<std::strin
   }
   if (!o.exr_type.empty() && !f.exr())
     throw UsageError("--exr-type", where + " is " + kind + ", not EXR");
+  if (o.alpha && !f.exr() && f.name != "png")
+    throw UsageError("--alpha", where + " is " + kind + ": the alpha channel is written to .png and .exr outputs only");
   for (const auto& a : aovs) {
-    if (std::find(kAovNames.begin(), kAovNames.end(), a) == kAovNames.end())
-      throw UsageError("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
+    if (std::find(aov_names().begin(), aov_names().end(), a) == aov_names().end())
+      throw UsageError("--aov", "unknown AOV '" + a + "' (" + aov_names_text() + ")");
     if (!f.exr()) throw UsageError("--aov", where + " is " + kind + ": AOV channels need an .exr output");
   }
   check_writable_file(path);
@@ -186,7 +198,7 @@ struct ImageWriter::State {
   std::string where;
   ImageFormat fmt;
   std::uint32_t width = 0, height = 0;
-  bool albedo = false, normal = false, depth = false, primid = false, aov = false;
+  bool albedo = false, normal = false, depth = false, z = false, primid = false, alpha = false, aov = false;
   int channels = 3;
   std::unique_ptr<TempFile> temp;
   FILE* file = nullptr;  // the temporary's descriptor, for OIIO's IOProxy
@@ -223,12 +235,16 @@ struct ImageWriter::State {
 
   void put(std::size_t at, const glm::vec3& c, const gpu::AovItem* a) {
     if (!fmt.linear) {
+      // Alpha is coverage, not a colour: stored linearly, not sRGB-encoded.
+      const std::size_t n = std::size_t(channels);
       if (fmt.pixel == ImageFormat::Pixel::u16) {
-        std::uint16_t* p = &band_u16[at * 3];
+        std::uint16_t* p = &band_u16[at * n];
         for (int k = 0; k < 3; ++k) p[k] = linear_to_srgb16(c[k]);
+        if (alpha) p[3] = std::uint16_t(std::lround(std::clamp(a->alpha, 0.0f, 1.0f) * 65535.0f));
       } else {
-        unsigned char* p = &band_u8[at * 3];
+        unsigned char* p = &band_u8[at * n];
         for (int k = 0; k < 3; ++k) p[k] = linear_to_srgb8(c[k]);
+        if (alpha) p[3] = static_cast<unsigned char>(std::lround(std::clamp(a->alpha, 0.0f, 1.0f) * 255.0f));
       }
       return;
     }
@@ -237,6 +253,7 @@ struct ImageWriter::State {
     p[k++] = c.x;
     p[k++] = c.y;
     p[k++] = c.z;
+    if (alpha) p[k++] = a->alpha;
     if (albedo) {
       p[k++] = a->albedo.x;
       p[k++] = a->albedo.y;
@@ -248,6 +265,7 @@ struct ImageWriter::State {
       p[k++] = a->normal.z;
     }
     if (depth) p[k++] = a->depth;
+    if (z) p[k++] = a->z;
     // Float, exact for ids below 2^24; -1 marks a miss.
     if (primid) p[k++] = a->primid == gpu::RAIO_NO_HIT ? -1.0f : float(a->primid);
   }
@@ -289,26 +307,36 @@ ImageWriter::ImageWriter(const fs::path& path, std::uint32_t width, std::uint32_
   s.albedo = has("albedo");
   s.normal = has("normal");
   s.depth = has("depth");
+  s.z = has("z");
   s.primid = has("primid");
-  s.aov = !aovs.empty();
+  s.alpha = options.alpha;
+  s.aov = !aovs.empty() || s.alpha;
 
   std::vector<std::string> names = {"R", "G", "B"};
+  if (s.alpha) names.push_back("A");
   if (s.albedo) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
   if (s.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-  if (s.depth) names.push_back("Z");
+  if (s.depth) names.push_back("depth");
+  if (s.z) names.push_back("Z");
   if (s.primid) names.push_back("primid");
   s.channels = int(names.size());
   s.spec = OIIO::ImageSpec(int(width), int(height), s.channels, pixel_type(s.fmt.pixel));
   OIIO::ImageSpec& spec = s.spec;
   spec.channelnames = names;
+  if (s.alpha) {
+    spec.alpha_channel = 3;
+    // PNG's colour is unassociated already (FrameOutput divides it by alpha): OpenImageIO
+    // must not divide again.
+    if (s.fmt.name == "png") spec.attribute("oiio:UnassociatedAlpha", 1);
+  }
   spec.attribute("oiio:ColorSpace", s.fmt.linear ? "Linear" : "sRGB");
   if (s.fmt.pixel == ImageFormat::Pixel::u16) spec.attribute("oiio:BitsPerSample", 16);
-  if (s.fmt.exr() && s.fmt.pixel == ImageFormat::Pixel::f16 && (s.depth || s.primid)) {
+  if (s.fmt.exr() && s.fmt.pixel == ImageFormat::Pixel::f16 && (s.depth || s.z || s.primid)) {
     // Half is for colours (radiance, albedo, normals): depth keeps float's range and
     // precision, and primid is exact only as float (half holds integers up to 2048).
     spec.channelformats.assign(std::size_t(s.channels), OIIO::TypeDesc::HALF);
     for (std::size_t c = 0; c < names.size(); ++c)
-      if (names[c] == "Z" || names[c] == "primid") spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
+      if (names[c] == "depth" || names[c] == "Z" || names[c] == "primid") spec.channelformats[c] = OIIO::TypeDesc::FLOAT;
   }
   // Only EXR records where a crop lies (its data window in the display window); the other
   // formats hold the crop's pixels alone.
@@ -377,7 +405,8 @@ std::uint32_t ImageWriter::band_rows() const { return s_->band_rows; }
 
 void ImageWriter::write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
   State& s = *s_;
-  if (s.aov && aov.size() != radiance.size()) throw Error(s.where, "AOVs requested but the render kept none");
+  if (s.aov && aov.size() != radiance.size())
+    throw Error(s.where, std::string(s.alpha ? "alpha" : "AOVs") + " requested but the render kept none");
   const std::uint64_t total = std::uint64_t(s.width) * s.height;
   if (s.next + radiance.size() > total) throw Error(s.where, "more pixels than the image holds");
   const std::size_t band_pixels = std::size_t(s.band_rows) * s.width;
@@ -428,7 +457,7 @@ void write_image(const fs::path& path, const RenderResult& r, const std::vector<
                  std::uint32_t full_width, std::uint32_t full_height, const OutputOptions& options) {
   const ImagePlacement at{r.region.x, r.region.y, full_width, full_height};
   ImageWriter w(path, r.width, r.height, aovs, at, options);
-  w.write(r.image, aovs.empty() ? std::span<const gpu::AovItem>() : std::span<const gpu::AovItem>(r.aov));
+  w.write(r.image, aovs.empty() && !options.alpha ? std::span<const gpu::AovItem>() : std::span<const gpu::AovItem>(r.aov));
   w.finish();
 }
 

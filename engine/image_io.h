@@ -31,7 +31,15 @@ struct ImageFormat {
 struct OutputOptions {
   int bit_depth = 0;     // 8, 16 or 32 (32: TIFF only, linear float)
   std::string exr_type;  // half or float (EXR only)
+  bool alpha = false;    // --alpha: coverage as the A channel (PNG and EXR only)
 };
+
+// The AOV names --aov and the Python module's aov= take, and each one's EXR channels:
+// depth (distance along the camera ray) is "depth", z (camera-space depth) is "Z" as
+// compositors read it, normal N.X/N.Y/N.Z, albedo albedo.R/G/B, primid "primid" (docs/aov.md).
+const std::vector<std::string>& aov_names();
+// "depth, z, normal, albedo, primid", for messages and --help.
+std::string aov_names_text();
 
 // Throws UsageError("--bit-depth" / "--exr-type") for a value neither option takes, whatever
 // the file: for --crops-from-stdin, whose outputs arrive later.
@@ -43,7 +51,7 @@ void check_writable_file(const std::filesystem::path& path);
 
 // Throws UsageError for an extension OpenImageIO cannot write, an option the format cannot
 // honour (--bit-depth 16 on JPEG, --bit-depth on EXR or HDR, --exr-type on anything but EXR)
-// or AOVs on anything but EXR, each naming the option (or the file) and the file; Error for a
+// AOVs on anything but EXR or --alpha on anything but PNG and EXR, each naming the option (or the file) and the file; Error for a
 // missing or unwritable folder. Run before rendering.
 ImageFormat check_output_path(const std::filesystem::path& path, const std::vector<std::string>& aovs,
                               const OutputOptions& options = {});
@@ -62,7 +70,9 @@ struct ImagePlacement {
 // that removes its temporary. Throws raio::Error(where = path).
 class ImageWriter {
  public:
-  // aovs: any of depth, normal, albedo, primid (EXR only; checked by check_output_path).
+  // aovs: any of aov_names() (EXR only; checked by check_output_path). options.alpha adds the
+  // A channel: EXR's colour stays as rendered (premultiplied: a miss adds only the background,
+  // black by default), PNG's is given unassociated (frame_output.cpp divides by alpha).
   // Display-referred formats get the radiance sRGB-encoded as it is (apply the display
   // transform first: apps/raio/frame_output.h).
   ImageWriter(const std::filesystem::path& path, std::uint32_t width, std::uint32_t height,

@@ -25,7 +25,8 @@ struct RenderSettings {
   IntersectMethod method = IntersectMethod::watertight;
   Accel accel = Accel::auto_select;
   FrameKind kind = FrameKind::render;
-  bool aov = false;
+  bool aov = false;    // AOV sums on the devices (docs/aov.md)
+  bool alpha = false;  // RenderResult.aov carries the coverage (alone when !aov)
   glm::vec3 ambient{0.0f};        // the paper's ambient light; 0 by default
   // The pixels to render, with the whole image's camera and per-pixel samples; empty: all.
   PixelRect region;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "camera_setup.h"
@@ -96,6 +97,25 @@ RenderGraph graph_for(const RenderJob& job, std::size_t tile_pixels, std::size_t
   o.tangents = !job.prepared.tangents.empty();
   o.hit_filter = job.prepared.hit_filter;
   return build_frame_graph(o);
+}
+
+gpu::AovItem aov_mean(const glm::vec4& film, const gpu::AovItem* sums, std::uint32_t samples) {
+  // As the beauty is scaled: a float multiply by 1/spp.
+  const float inv = 1.0f / float(std::max<std::uint32_t>(samples, 1));
+  const float hits = film.w;
+  gpu::AovItem m{};
+  m.depth = m.z = std::numeric_limits<float>::infinity();
+  m.primid = gpu::RAIO_NO_HIT;
+  m.alpha = hits * inv;
+  if (!sums) return m;
+  m.normal = sums->normal * inv;
+  m.albedo = sums->albedo * inv;
+  m.primid = sums->primid;
+  if (hits > 0.0f) {
+    m.depth = sums->depth / hits;
+    m.z = sums->z / hits;
+  }
+  return m;
 }
 
 PixelRect frame_region(const RenderSettings& s) {
@@ -203,7 +223,8 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   out.height = region.h;
   const bool keep = !cb.sink;
   if (keep) out.image.assign(region.pixels(), glm::vec3(0.0f));
-  if (keep && s.aov) out.aov.assign(region.pixels(), {});
+  const bool extras = s.aov || s.alpha;  // RenderResult.aov: AOV means, coverage
+  if (keep && extras) out.aov.assign(region.pixels(), {});
 
   const auto t0 = std::chrono::steady_clock::now();
   const RenderControl& control = cb.control;
@@ -219,7 +240,8 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
   std::vector<glm::vec3> mean;
   // A stoppable render with a sink holds the mean image until the samples are done.
   std::vector<glm::vec3> held(stoppable && !keep ? region.pixels() : 0);
-  std::vector<gpu::AovItem> held_aov(stoppable && !keep && s.aov ? region.pixels() : 0);
+  std::vector<gpu::AovItem> held_aov(stoppable && !keep && extras ? region.pixels() : 0);
+  std::vector<gpu::AovItem> mean_aov;
   double sink_ms = 0.0;
   std::size_t done = 0;
   std::uint32_t reached = s.spp;  // the samples every band gets (the first band's, when stoppable)
@@ -296,13 +318,18 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
       std::vector<glm::vec3>& image = keep ? out.image : held;
       std::vector<gpu::AovItem>& aov = keep ? out.aov : held_aov;
       for (std::size_t i = 0; i < band.pixels(); ++i) image[at + i] = glm::vec3(host.sums[i]) * inv;
-      if (s.aov) std::copy(host.aov.begin(), host.aov.end(), aov.begin() + std::ptrdiff_t(at));
+      if (extras)
+        for (std::size_t i = 0; i < band.pixels(); ++i)
+          aov[at + i] = aov_mean(host.sums[i], s.aov ? &host.aov[i] : nullptr, reached);
       continue;
     }
     mean.resize(band.pixels());
     for (std::size_t i = 0; i < band.pixels(); ++i) mean[i] = glm::vec3(host.sums[i]) * inv;
+    mean_aov.resize(extras ? band.pixels() : 0);
+    for (std::size_t i = 0; i < mean_aov.size(); ++i)
+      mean_aov[i] = aov_mean(host.sums[i], s.aov ? &host.aov[i] : nullptr, reached);
     const auto w0 = std::chrono::steady_clock::now();
-    cb.sink(at, mean, {host.aov.data(), s.aov ? band.pixels() : 0});
+    cb.sink(at, mean, mean_aov);
     // The frame time is the render's: what the sink spends (writing the image) is not in it.
     sink_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
   }
@@ -323,7 +350,7 @@ RenderResult render_frame(const RenderJob& job, TileScheduler& devices, const Fr
       const std::size_t rows_pixels = std::max<std::size_t>(1, band_pixels / region.w) * region.w;
       for (std::size_t at = 0; at < held.size(); at += rows_pixels) {
         const std::size_t n = std::min(held.size() - at, rows_pixels);
-        cb.sink(at, {held.data() + at, n}, {held_aov.data() + (s.aov ? at : 0), s.aov ? n : 0});
+        cb.sink(at, {held.data() + at, n}, {held_aov.data() + (extras ? at : 0), extras ? n : 0});
       }
     }
     out.stats = so_far;

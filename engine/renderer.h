@@ -82,15 +82,20 @@ struct RenderResult {
   std::uint32_t width = 0;  // of the region
   std::uint32_t height = 0;
   std::vector<glm::vec3> image;     // mean radiance per pixel of the region, row-major from its top
-  std::vector<gpu::AovItem> aov;    // empty unless settings.aov
+  std::vector<gpu::AovItem> aov;    // means (layout.h); empty unless settings.aov or settings.alpha
   FrameStats stats;
 };
+
+// A pixel's AOV means (layout.h) from its film entry (w: camera rays that hit) and AOV sums
+// (null: only alpha is wanted) over `samples` samples: normal and albedo over the samples,
+// depth and z over the hits (+inf where none hit), alpha the fraction that hit.
+gpu::AovItem aov_mean(const glm::vec4& film, const gpu::AovItem* sums, std::uint32_t samples);
 
 // Validates settings, chooses the camera (throws on a bad --camera index), adds the default
 // light when the scene has none, builds the acceleration structure.
 RenderJob make_render_job(const Scene& scene, const RenderSettings& settings);
 
-// Receives the finished image in order: mean radiance and (with settings.aov) AOVs for pixels
+// Receives the finished image in order: mean radiance and (with settings.aov or .alpha) AOVs for pixels
 // first_pixel, first_pixel + 1, ... of the region (row-major from its top), one band of whole
 // rows at a time. With a sink, RenderResult holds no image: memory grows with a band (at most
 // kSinkBandPixels, or settings.max_tile_pixels when set), not with the frame.

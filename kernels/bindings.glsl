@@ -58,7 +58,7 @@ layout(scalar, set = 0, binding = RAIO_BIND_CAMERA) uniform CameraBlock { Camera
 // runs a store as a loop over its SIMD lanes does one loop per word instead of one per
 // member), read by later passes through the texel views or the same storage bindings.
 layout(set = 0, binding = RAIO_BIND_FILM) buffer Film { vec4 film[]; };
-layout(set = 0, binding = RAIO_BIND_AOV) writeonly buffer Aov { uvec4 aov_words[]; };
+layout(set = 0, binding = RAIO_BIND_AOV) buffer Aov { uvec4 aov_words[]; };
 layout(set = 0, binding = RAIO_BIND_RAYS_IN) buffer RaysIn { uvec4 rays_in_words[]; };
 layout(set = 0, binding = RAIO_BIND_RAYS_OUT) writeonly buffer RaysOut { uvec4 rays_out_words[]; };
 layout(set = 0, binding = RAIO_BIND_HITS) buffer Hits { uvec4 hit_words[]; };
@@ -317,9 +317,27 @@ void store_shadow(uint i, ShadowItem s) {
   shadow_words[3u * i + 2u] = word_of(s.radiance, s.pad);
 }
 
-void store_aov(uint i, AovItem a) {
-  aov_words[2u * i] = uvec4(floatBitsToUint(a.depth), a.primid, floatBitsToUint(a.normal.xy));
-  aov_words[2u * i + 1u] = uvec4(floatBitsToUint(a.normal.z), floatBitsToUint(a.albedo));
+// AovItem's three words (layout.h pins its offsets); shade reads and writes a pixel's sums.
+AovItem load_aov(uint i) {
+  uvec4 a = aov_words[3u * i];
+  uvec4 b = aov_words[3u * i + 1u];
+  uvec4 c = aov_words[3u * i + 2u];
+  AovItem v;
+  v.normal = RAIO_WORD_XYZ(a);
+  v.depth = uintBitsToFloat(a.w);
+  v.albedo = RAIO_WORD_XYZ(b);
+  v.z = uintBitsToFloat(b.w);
+  v.primid = c.x;
+  v.alpha = uintBitsToFloat(c.y);
+  v.pad0 = c.z;
+  v.pad1 = c.w;
+  return v;
+}
+
+void store_aov(uint i, AovItem v) {
+  aov_words[3u * i] = word_of(v.normal, v.depth);
+  aov_words[3u * i + 1u] = word_of(v.albedo, v.z);
+  aov_words[3u * i + 2u] = uvec4(v.primid, floatBitsToUint(v.alpha), v.pad0, v.pad1);
 }
 
 // The frame parameters with flags and light count made compile-time constants; the host

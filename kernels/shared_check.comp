@@ -55,8 +55,15 @@ void main() {
     if (!trace_any(fp, sh.origin, sh.dir, sh.tmax)) r.throughput += sh.radiance;
     RayItem next;
     if (reflection_item(fp, r, s, next)) r = next;
-    AovItem a = aov_item(h, s);
-    r.throughput += a.normal + shade_ambient(fp, r, s);
+    AovItem a;
+    a.normal = vec3(0.0);
+    a.albedo = vec3(0.0);
+    a.depth = 0.0;
+    a.z = 0.0;
+    a.primid = 0u;
+    bool pending = aov_add_hit(a, fp, cam, r, h, s, true);
+    if (!pending) aov_add_escape(a, fp, cam, r);
+    r.throughput += a.normal + a.albedo + vec3(a.z) + shade_ambient(fp, r, s);
   }
   else {
     r.throughput += shade_miss(cam, r);

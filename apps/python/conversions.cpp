@@ -121,6 +121,8 @@ py::dict to_arrays(Rendered& r, const std::vector<std::string>& aov) {
   for (const auto& name : aov) {
     if (out.contains(name)) continue;
     if (name == "depth") out["depth"] = plane(r.depth, r.height, r.width, 1);
+    if (name == "z") out["z"] = plane(r.z, r.height, r.width, 1);
+    if (name == "alpha") out["alpha"] = plane(r.alpha, r.height, r.width, 1);
     if (name == "normal") out["normal"] = plane(r.normal, r.height, r.width, 3);
     if (name == "albedo") out["albedo"] = plane(r.albedo, r.height, r.width, 3);
     if (name == "primid") out["primid"] = plane(r.primid, r.height, r.width, 1);

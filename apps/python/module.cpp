@@ -28,10 +28,12 @@ const char* kModuleDoc = R"doc(Raio, a hybrid ray tracer (Vulkan compute and a m
     images, stats = scene.render(width=512, spp=4, backend="cpu,vulkan",
                                  aov=["depth", "normal", "albedo", "primid"])
     images["beauty"]   # float32 H x W x 3, linear radiance (what raio render writes to EXR)
-    images["depth"]    # float32 H x W, distance along the unit camera ray, +inf on a miss
-    images["normal"]   # float32 H x W x 3, shading normal facing the camera, 0 on a miss
-    images["albedo"]   # float32 H x W x 3, diffuse albedo, 0 on a miss
-    images["primid"]   # int32 H x W, triangle index in load order, -1 on a miss
+    images["depth"]    # float32 H x W, mean distance along the camera rays that hit, +inf if none
+    images["z"]        # float32 H x W, the same as camera-space depth (EXR channel Z)
+    images["normal"]   # float32 H x W x 3, mean shading normal (through mirrors: what they show)
+    images["albedo"]   # float32 H x W x 3, mean albedo, Open Image Denoise's rules (docs/aov.md)
+    images["primid"]   # int32 H x W, sample 0's triangle index in load order, -1 on a miss
+    images["alpha"]    # float32 H x W, fraction of camera rays that hit (raio render --alpha)
     stats              # dict: raio render --stats's record (stages, rays, devices, ...)
 
 A scene is loaded once and can be rendered any number of times, with any settings, from any
@@ -61,7 +63,7 @@ features, a device that failed mid-frame while others finished its tiles) are ra
 const char* kRenderDoc = R"doc(Render the scene; returns (images, stats).
 
 images: a dict of NumPy arrays: "beauty" (float32 H x W x 3) and one per name in aov
-("depth", "normal", "albedo", "primid"). stats: `raio render --stats`'s record as a dict, with
+("depth", "z", "normal", "albedo", "primid", "alpha"). stats: `raio render --stats`'s record as a dict, with
 "notes", "backend_reason", "validation" and "validation_messages" added.
 
 The keywords are raio render's options: width, height (None: from the camera's aspect), spp,

@@ -6,6 +6,7 @@
 
 #include "engine/camera_override.h"
 #include "engine/error.h"
+#include "engine/image_io.h"
 #include "engine/renderer.h"
 #include "engine/stats_json.h"
 #include "engine/tile_scheduler.h"
@@ -14,12 +15,12 @@
 namespace raio::python {
 namespace {
 
-const std::vector<std::string> kAovNames = {"depth", "normal", "albedo", "primid"};
-
 void check_request(const RenderRequest& r) {
+  // The CLI's names (engine/image_io.h), plus alpha: the CLI's --alpha as an image here.
+  const std::vector<std::string>& names = aov_names();
   for (const auto& a : r.aov)
-    if (std::find(kAovNames.begin(), kAovNames.end(), a) == kAovNames.end())
-      throw UsageError("--aov", "unknown AOV '" + a + "' (depth, normal, albedo, primid)");
+    if (a != "alpha" && std::find(names.begin(), names.end(), a) == names.end())
+      throw UsageError("--aov", "unknown AOV '" + a + "' (" + aov_names_text() + ", alpha)");
   // The CLI's own check of --time-limit (render_command.cpp), word for word.
   if (!std::isfinite(r.time_limit) || r.time_limit < 0.0 || r.time_limit > 1e9)
     throw UsageError("--time-limit", "must be a number of seconds >= 0 (0: none)");
@@ -34,7 +35,8 @@ Rendered render_scene(const Scene& scene, const RenderRequest& request, const st
   // the difference, device creation included.
   const std::size_t messages_before = app::validation_messages();
   RenderSettings s = request.settings;
-  s.aov = !request.aov.empty();
+  s.alpha = wants(request, "alpha");
+  s.aov = std::any_of(request.aov.begin(), request.aov.end(), [](const std::string& a) { return a != "alpha"; });
   validate(s);
   check_request(request);
   app::BackendRequest backend = request.backend;
@@ -54,9 +56,11 @@ Rendered render_scene(const Scene& scene, const RenderRequest& request, const st
   out.height = s.height;
   const std::size_t pixels = std::size_t(s.width) * s.height;
   out.beauty.resize(pixels * 3);
-  const bool depth = wants(request, "depth"), normal = wants(request, "normal"), albedo = wants(request, "albedo"),
-             primid = wants(request, "primid");
+  const bool depth = wants(request, "depth"), z = wants(request, "z"), normal = wants(request, "normal"),
+             albedo = wants(request, "albedo"), primid = wants(request, "primid"), alpha = s.alpha;
   if (depth) out.depth.resize(pixels);
+  if (z) out.z.resize(pixels);
+  if (alpha) out.alpha.resize(pixels);
   if (normal) out.normal.resize(pixels * 3);
   if (albedo) out.albedo.resize(pixels * 3);
   if (primid) out.primid.resize(pixels);
@@ -70,6 +74,8 @@ Rendered render_scene(const Scene& scene, const RenderRequest& request, const st
       if (aov.empty()) continue;
       const gpu::AovItem& a = aov[i];
       if (depth) out.depth[p] = a.depth;
+      if (z) out.z[p] = a.z;
+      if (alpha) out.alpha[p] = a.alpha;
       for (int k = 0; k < 3; ++k) {
         if (normal) out.normal[p * 3 + k] = a.normal[k];
         if (albedo) out.albedo[p * 3 + k] = a.albedo[k];

@@ -21,7 +21,7 @@ struct RenderRequest {
   RenderSettings settings;    // width, spp, depth, seed, camera, view, method, accel, colours
   bool height_set = false;    // else the height follows the width and the camera's aspect
   app::BackendRequest backend;
-  std::vector<std::string> aov;  // depth, normal, albedo, primid, in the order asked for
+  std::vector<std::string> aov;  // depth, z, normal, albedo, primid, alpha, in the order asked for
   std::string balance = "guided";
   double time_limit = 0.0;    // seconds; 0: none
 };
@@ -30,7 +30,9 @@ struct RenderRequest {
 struct Rendered {
   std::uint32_t width = 0, height = 0;
   std::vector<float> beauty;          // width x height x 3, linear radiance
-  std::vector<float> depth;           // width x height, +inf on a miss
+  std::vector<float> depth;           // width x height, mean hit distance, +inf where nothing was hit
+  std::vector<float> z;               // width x height, mean camera-space depth, +inf likewise
+  std::vector<float> alpha;           // width x height, the fraction of camera rays that hit
   std::vector<float> normal;          // width x height x 3
   std::vector<float> albedo;          // width x height x 3
   std::vector<std::int32_t> primid;   // width x height, -1 on a miss

@@ -29,10 +29,12 @@ const char* const kOutputFormatsHelp =
     "  linear radiance (no display transform):\n"
     "    .exr                            float, or half with --exr-type half (Z and primid stay float);\n"
     "                                    the only format for --aov; a crop is its data window\n"
+    "                                    (--alpha: A, colour premultiplied as rendered)\n"
     "    .hdr                            RGBE: each channel within 1/128 of the pixel's largest\n"
     "    .tif with --bit-depth 32        float\n"
     "  Refused before rendering: --bit-depth 16 where a format holds 8, --bit-depth on .exr/.hdr,\n"
-    "  --exr-type on anything but .exr, --aov on anything but .exr, extensions OpenImageIO cannot\n"
+    "  --exr-type on anything but .exr, --aov on anything but .exr, --alpha on anything but .png\n"
+    "  (RGBA, unassociated alpha) and .exr, extensions OpenImageIO cannot\n"
     "  write (and .pgm/.pbm, .iff, .heic, .zfile). Every format but EXR holds a crop's pixels alone.\n";
 
 FrameOutput::FrameOutput(std::filesystem::path path, ImageFormat format, const PixelRect& region,
@@ -56,11 +58,17 @@ ImageWriter& FrameOutput::writer() {
 
 void FrameOutput::write(std::span<const glm::vec3> radiance, std::span<const gpu::AovItem> aov) {
   Timer t(write_ms_);
-  if (format_.linear || display_.identity()) {
+  const bool unassociate = options_.alpha && !format_.linear;
+  if (format_.linear || (display_.identity() && !unassociate)) {
     writer().write(radiance, aov);
     return;
   }
   shown_.assign(radiance.begin(), radiance.end());
+  // PNG's alpha is unassociated: the colour of the covered part alone, before the display
+  // transform (exact with the default black background, which adds nothing where rays miss).
+  if (unassociate)
+    for (std::size_t i = 0; i < shown_.size(); ++i)
+      if (aov[i].alpha > 0.0f) shown_[i] /= aov[i].alpha;
   apply_display_transform(shown_, display_);
   writer().write(shown_, aov);
 }

@@ -59,7 +59,7 @@ struct RenderOptions {
   std::optional<std::string> crop;         // X0,Y0,X1,Y1
   std::optional<std::string> crop_window;  // FX0,FX1,FY0,FY1
   bool crops_from_stdin = false;
-  OutputOptions image;  // --bit-depth, --exr-type
+  OutputOptions image;  // --bit-depth, --exr-type, --alpha
 };
 
 // "v" or "r,g,b": finite numbers, for colour options.
@@ -130,6 +130,7 @@ void run(const RenderOptions& o) {
   s.method = parse_choice(o.intersect, "--intersect", {"watertight", "mt-epsilon"}, parse_intersect_method);
   s.accel = parse_choice(o.accel, "--accel", {"auto", "bvh", "list"}, parse_accel);
   s.aov = !o.aov.empty();
+  s.alpha = o.image.alpha;
   if (o.ambient == "env")
     s.ambient_from_environment = true;
   else if (!o.ambient.empty())
@@ -327,8 +328,14 @@ void add_render_command(CLI::App& app) {
       {"watertight", "mt-epsilon"});
   complete_choices(cmd->add_option("--accel", o->accel, "auto, bvh or list")->capture_default_str(), {"auto", "bvh", "list"});
   complete_files(cmd->add_option("--stats", o->stats, "Write per-stage statistics as JSON"));
-  complete_choices(cmd->add_option("--aov", o->aov, "Extra EXR channels: depth,normal,albedo,primid")->delimiter(','),
-                   {"depth", "normal", "albedo", "primid"});
+  complete_choices(cmd->add_option("--aov", o->aov,
+                                   "Extra EXR channels, means over the samples (docs/aov.md): depth (distance along "
+                                   "the camera ray, channel depth), z (camera-space depth, channel Z), normal, albedo "
+                                   "(Open Image Denoise's rules: seen through mirrors), primid (sample 0's id)")
+                       ->delimiter(','),
+                   aov_names());
+  cmd->add_flag("--alpha", o->image.alpha,
+                "Alpha channel: the fraction of camera rays that hit (PNG RGBA, EXR A; the background adds none)");
   cmd->add_option("--ambient", o->ambient,
                   "Ambient light of the paper's model: a grey level, R,G,B, or env (the environment's mean)");
   cmd->add_option("--background", o->background, "Radiance seen where rays miss: R,G,B or a grey level (default 0)");

@@ -119,8 +119,12 @@ std::uint64_t DeviceFilm::to_host(const Context& ctx, CommandSlot& slot, std::sp
 
 std::uint64_t DeviceFilm::to_device(const Context& ctx, CommandSlot& slot, std::span<const PixelRect> tiles,
                                     const HostFilm& host) const {
-  return copy_runs(ctx, slot, film_, sizeof(glm::vec4), runs_of(tiles, host), const_cast<glm::vec4*>(host.sums.data()),
-                   false);
+  // The AOVs are sums over samples too: a tile moving here mid-frame brings them along.
+  const std::vector<Run> runs = runs_of(tiles, host);
+  std::uint64_t bytes = copy_runs(ctx, slot, film_, sizeof(glm::vec4), runs, const_cast<glm::vec4*>(host.sums.data()), false);
+  if (has_aov_ && !host.aov.empty())
+    bytes += copy_runs(ctx, slot, aov_, sizeof(gpu::AovItem), runs, const_cast<gpu::AovItem*>(host.aov.data()), false);
+  return bytes;
 }
 
 }  // namespace raio::vk

@@ -105,7 +105,7 @@ RAIO_CONST uint RAIO_COUNTER_WORDS = 3u * RAIO_MAX_TRACKED_BOUNCES;
 // Per-dispatch push constants besides FrameParams.
 struct PassParams {
   uint bounce;
-  uint writes_aov;       // the pass writes the graph's AOV buffer (shade of bounce 0)
+  uint writes_aov;       // the pass adds to the graph's AOV buffer (shade, with AOVs asked)
   uint range_row_pairs;  // (tile rows / 2) / RAIO_SPEC_DISPATCH_RANGES: raygen's deal of rows
   uint pad;
 };

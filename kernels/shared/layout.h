@@ -14,7 +14,7 @@ RAIO_CONST uint RAIO_MAX_LIGHTS = 16u;
 RAIO_CONST uint RAIO_FLAG_MT_EPSILON = 1u;   // the paper's Moller-Trumbore with EPSILON
 RAIO_CONST uint RAIO_FLAG_HAS_NORMALS = 2u;  // TriangleNormals buffer present
 RAIO_CONST uint RAIO_FLAG_USE_BVH = 4u;      // traverse BvhNode[] instead of the flat list
-RAIO_CONST uint RAIO_FLAG_WRITE_AOV = 8u;    // shade writes AovItem for primary hits of sample 0
+RAIO_CONST uint RAIO_FLAG_WRITE_AOV = 8u;    // shade adds every sample's AovItem terms (docs/aov.md)
 // Scene features (shared/shading_inputs.h, shared/sky.h). Each is a specialization constant
 // on Vulkan and a hoisted branch on the CPU: a scene without it runs none of its code.
 RAIO_CONST uint RAIO_FLAG_SHADING_INPUTS = 16u;  // textures or vertex colours: per-hit materials
@@ -50,7 +50,7 @@ struct RayItem {
   vec3 dir;
   uint pixel;       // index into the device's film (a pixel of the frame's region, row-major)
   vec3 throughput;  // product of mirror reflectances along the path
-  uint depth;       // bounce number, 0 for camera rays
+  uint depth;       // bounce number, 0 for camera rays (shading_inputs.h: pack_depth)
 };
 
 // Closest hit of RayItem with the same queue index. prim is the Triangle index in the
@@ -144,12 +144,21 @@ struct BvhNode {
   uint count;  // 0 = interior node, else number of triangles in the leaf
 };
 
-// Per-pixel auxiliary outputs of the first sample's camera ray.
+// Per-pixel auxiliary outputs (docs/aov.md). On a device's film they are sums over the samples
+// rendered, like the film's radiance: normal and albedo get one term per sample (Open Image
+// Denoise's rules: through mirror-dominated surfaces, those of the first other surface the
+// mirror ray meets or of the sky it escapes to), depth and z one per camera ray that hits (the
+// film's w counts those: the coverage). In a RenderResult they are means: normal and albedo over
+// the samples, depth and z over the samples that hit (+inf where none did), alpha the coverage.
 struct AovItem {
-  float depth;  // distance along the unit camera ray, +inf on a miss
-  uint primid;  // Triangle.id, RAIO_NO_HIT (-1 as int) on a miss
-  vec3 normal;  // shading normal facing the camera, 0 on a miss
-  vec3 albedo;  // material diffuse, 0 on a miss
+  vec3 normal;  // shading normal facing the ray, 0 where the path escaped
+  float depth;  // distance along the unit camera ray
+  vec3 albedo;  // reflectance of the surface (diffuse + specular, clamped to 1) or the sky, 0..1
+  float z;      // camera-space depth: depth times the ray's cosine to the view axis
+  uint primid;  // sample 0's Triangle.id, RAIO_NO_HIT (-1 as int) on a miss: ids do not average
+  float alpha;  // means only (0 on a device): the fraction of camera rays that hit
+  uint pad0;
+  uint pad1;
 };
 
 // Per-vertex texture coordinates of one triangle, indexed by Triangle.id: (TEXCOORD_0.xy,
@@ -280,7 +289,7 @@ static_assert(sizeof(Material) == 64 && offsetof(Material, mirror) == 48);
 static_assert(sizeof(Light) == 64 && offsetof(Light, intensity) == 32);
 static_assert(sizeof(Camera) == 80 && offsetof(Camera, forward) == 64);
 static_assert(sizeof(BvhNode) == 32 && offsetof(BvhNode, bmax) == 16);
-static_assert(sizeof(AovItem) == 32);
+static_assert(sizeof(AovItem) == 48 && offsetof(AovItem, albedo) == 16 && offsetof(AovItem, primid) == 32);
 static_assert(sizeof(FrameParams) == 80 && offsetof(FrameParams, ambient) == 64);
 static_assert(sizeof(TriangleUVs) == 48 && sizeof(TriangleColors) == 48 && sizeof(TriangleTangents) == 48);
 static_assert(sizeof(ShadingMaterial) == 80 && offsetof(ShadingMaterial, base_texture) == 48);

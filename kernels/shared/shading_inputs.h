@@ -24,9 +24,12 @@ struct SurfacePoint {
   float cone_width;  // the ray cone's width at p (shading-input scenes only, else 0)
 };
 
-// RayItem.depth: the bounce in the low 16 bits; the high 16 are the top half of the float
+// RayItem.depth: the bounce in the low 15 bits; the high 16 are the top half of the float
 // cone width at the ray's origin (truncated: exact on both backends, 2^-7 relative).
-RAIO_CONST uint RAIO_DEPTH_MASK = 0xffffu;
+// Bit 15: the mirror ray still carries its pixel's AOV sample (stages.h, aov_passes_on);
+// bounces stay below RAIO_MAX_DEPTH + 1 = 65.
+RAIO_CONST uint RAIO_DEPTH_MASK = 0x7fffu;
+RAIO_CONST uint RAIO_DEPTH_AOV_PENDING = 0x8000u;
 RAIO_FN uint ray_bounce(RAIO_IN(RayItem) r) { return r.depth & RAIO_DEPTH_MASK; }
 RAIO_FN float ray_cone_origin(RAIO_IN(RayItem) r) { return uintBitsToFloat(r.depth & 0xffff0000u); }
 RAIO_FN uint pack_depth(uint bounce, float cone_width) {

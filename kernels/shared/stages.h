@@ -85,6 +85,10 @@ RAIO_FN vec3 shade_ambient(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(Ra
   return ray.throughput * s.mat.ambient * fp.ambient;
 }
 
+// What a hit adds to the film's w: 1 for a camera ray, so w sums the camera rays that hit (the
+// coverage behind --alpha and the depth AOVs' means; alpha-tested holes are misses).
+RAIO_FN float film_coverage(RAIO_IN(RayItem) ray) { return ray_bounce(ray) == 0u ? 1.0f : 0.0f; }
+
 // Radiance a ray that hit nothing brings back (RAIO_FLAG_SKY).
 RAIO_FN vec3 shade_miss(RAIO_SCENE_PARAMS RAIO_IN(Camera) cam, RAIO_IN(RayItem) ray) {
   return ray.throughput * sky_radiance(RAIO_SCENE_ARGS cam, ray.dir);
@@ -125,24 +129,60 @@ RAIO_FN bool reflection_item(RAIO_SCENE_PARAMS RAIO_IN(FrameParams) fp, RAIO_IN(
   return true;
 }
 
-RAIO_FN AovItem aov_item(RAIO_SCENE_PARAMS RAIO_IN(HitItem) hit,
-                         RAIO_IN(SurfacePoint) s) {
-  RAIO_SCENE_UNUSED
-  AovItem a;
-  a.depth = hit.t;
-  a.primid = s.id;
-  a.normal = s.ns;
-  a.albedo = s.mat.diffuse;
-  return a;
+// AOVs (docs/aov.md): every sample adds its terms to the pixel's AovItem sums, one record per
+// pixel per pass (a path keeps its pixel), so no atomics and the same sums on every device.
+
+// Does the AOV sample pass through this surface to what its mirror ray meets (Open Image
+// Denoise: the albedo and normal of a perfect mirror are those of what it shows)? When the
+// mirror reflectance outweighs the diffuse one: the glossy lobe of a mirror material is its
+// highlight (the glTF mapping gives a polished metal specular = mirror, diffuse 0).
+RAIO_FN bool aov_passes_on(RAIO_IN(Material) m) {
+  return m.mirror.x + m.mirror.y + m.mirror.z > m.diffuse.x + m.diffuse.y + m.diffuse.z;
 }
 
-RAIO_FN AovItem aov_miss() {
-  AovItem a;
-  a.depth = uintBitsToFloat(0x7f800000u);
-  a.primid = RAIO_NO_HIT;
-  a.normal = vec3(0.0f);
-  a.albedo = vec3(0.0f);
-  return a;
+// A surface's albedo for a denoiser: its whole reflectance, the diffuse part plus the glossy
+// lobe's weight (a metal's specular colour, OIDN's rule for metals), at most 1 per channel.
+RAIO_FN vec3 aov_albedo(RAIO_IN(Material) m) { return min(m.diffuse + m.specular, vec3(1.0f)); }
+
+// Does this ray carry its pixel's AOV sample: camera rays, and mirror rays sent on by
+// aov_passes_on.
+RAIO_FN bool aov_pending(RAIO_IN(RayItem) ray) {
+  return ray_bounce(ray) == 0u || (ray.depth & RAIO_DEPTH_AOV_PENDING) != 0u;
+}
+
+// A camera ray's hit: distance, camera z, and sample 0's id.
+RAIO_FN void aov_add_camera_hit(RAIO_INOUT(AovItem) a, RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam,
+                                RAIO_IN(RayItem) ray, RAIO_IN(HitItem) hit, uint id) {
+  a.depth = a.depth + hit.t;
+  a.z = a.z + hit.t * dot(ray.dir, cam.forward);
+  if (fp.sample_index == 0u) a.primid = id;
+}
+
+// Albedo (scaled by the mirrors it came through) and normal of the surface a pending ray hit.
+RAIO_FN void aov_add_surface(RAIO_INOUT(AovItem) a, RAIO_IN(RayItem) ray, RAIO_IN(SurfacePoint) s) {
+  a.normal = a.normal + s.ns;
+  a.albedo = a.albedo + ray.throughput * aov_albedo(s.mat);
+}
+
+// A pending ray that left the scene: the sky's colour (clamped to 1) as albedo, no normal.
+RAIO_FN void aov_add_escape(RAIO_SCENE_PARAMS RAIO_INOUT(AovItem) a, RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam,
+                            RAIO_IN(RayItem) ray) {
+  if ((fp.flags & RAIO_FLAG_SKY) != 0u)
+    a.albedo = a.albedo + ray.throughput * clamp(sky_radiance(RAIO_SCENE_ARGS cam, ray.dir), vec3(0.0f), vec3(1.0f));
+  if (ray_bounce(ray) == 0u && fp.sample_index == 0u) a.primid = RAIO_NO_HIT;
+}
+
+// The hit's AOV terms. `next_pending`: the mirror ray this hit sent (reflected) carries the
+// sample on instead of this surface taking it; set its RAIO_DEPTH_AOV_PENDING bit.
+RAIO_FN bool aov_add_hit(RAIO_INOUT(AovItem) a, RAIO_IN(FrameParams) fp, RAIO_IN(Camera) cam, RAIO_IN(RayItem) ray,
+                         RAIO_IN(HitItem) hit, RAIO_IN(SurfacePoint) s, bool reflected) {
+  if (ray_bounce(ray) == 0u) aov_add_camera_hit(a, fp, cam, ray, hit, s.id);
+  bool next_pending = false;
+  if (aov_pending(ray)) {
+    next_pending = reflected && aov_passes_on(s.mat);
+    if (!next_pending) aov_add_surface(a, ray, s);
+  }
+  return next_pending;
 }
 
 // The paper's F5 and F6 tests: raster-only fills, one colour per pixel from its x or y.

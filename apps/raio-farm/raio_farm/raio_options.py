@@ -25,6 +25,7 @@ REFUSED = {
     "--log-level": "not available in raio-farm: its workers' messages come back in their answers (-q quiets the farm)",
     "--bit-depth": "not available in raio-farm: it writes 8-bit PNG or float EXR",
     "--exr-type": "not available in raio-farm: it writes float EXR",
+    "--alpha": "not available in raio-farm: its stitcher writes colour and AOV channels only",
 }
 
 # Options of `raio render --help` that only the command-line parser itself has.
