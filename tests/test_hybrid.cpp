@@ -272,8 +272,8 @@ TEST(Hybrid, RegionIsTheSamePixelsOfTheFullFrame) {
 TEST(Hybrid, SamplesOverSeveralCallsEqualOneCall) {
   Devices d;
   const Scene scene = mirror_f9();
+  // AOVs are sums over samples too: a tile moving to another device mid-frame takes them along.
   RenderSettings rs = settings(64, 48, 4);
-  rs.aov = false;
   const RenderResult want = on(scene, rs, {d.cpu.get()});
   RenderJob job = make_render_job(scene, rs);
   for (std::uint64_t seed : {0u, 7u, 8u}) {
@@ -284,7 +284,7 @@ TEST(Hybrid, SamplesOverSeveralCallsEqualOneCall) {
     o.random_deal = seed;
     TileScheduler sched({&cpu, &vk}, o);
     HostFilm film;
-    film.reset({0, 0, 64, 48}, false);
+    film.reset({0, 0, 64, 48}, true);
     FrameInput in;
     in.fp = frame_params(job);
     in.camera = job.camera;
@@ -297,6 +297,8 @@ TEST(Hybrid, SamplesOverSeveralCallsEqualOneCall) {
     for (std::size_t i = 0; i < want.image.size(); ++i) {
       const glm::vec3 got = glm::vec3(film.sums[i]) * inv;
       ASSERT_EQ(std::memcmp(&got, &want.image[i], sizeof got), 0) << "pixel " << i << " seed " << seed;
+      const gpu::AovItem aov = aov_mean(film.sums[i], &film.aov[i], 4);
+      ASSERT_EQ(std::memcmp(&aov, &want.aov[i], sizeof aov), 0) << "AOV of pixel " << i << " seed " << seed;
     }
     if (seed) {
       EXPECT_FALSE(vk.uploaded.empty()) << "random deals move tiles between devices";
