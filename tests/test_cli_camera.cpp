@@ -85,7 +85,7 @@ int hits_in_column(const Channels& c, int x) {
 TEST(CliCamera, LookAtAndFovMatchThePinholeGeometry) {
   const auto dir = raio::test::temp_dir("cli-camera");
   const fs::path scene = write_scene(dir, "wide");  // its own camera is overridden
-  const std::string base = "render " + scene.string() + " --backend cpu --spp 1 --width 101 --height 101 --aov depth,primid -q -o ";
+  const std::string base = "render " + scene.string() + " --backend cpu --spp 1 --width 101 --height 101 --aov z,primid -q -o ";
   const double half = std::tan(0.5 * 60.0 * M_PI / 180.0);
 
   auto r = run_raio(base + (dir / "front.exr").string() + " --look-at 0,0,4,0,0,0 --fov 60");

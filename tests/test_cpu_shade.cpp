@@ -156,11 +156,13 @@ TEST(CpuShade, EmissionAndSky) {
   for (std::size_t i = 0; i < f.rays.size(); ++i) {
     const glm::vec4 noise = glm::vec4(u(rng), u(rng), u(rng), u(rng));  // the same expression as shade()'s
     glm::vec3 add = f.view.sky.background;
+    float coverage = 0.0f;  // the film's w counts camera rays that hit (--alpha)
     if (f.hits[i].prim != gpu::RAIO_NO_HIT) {
       const gpu::Material& m = f.prep.materials[f.prep.triangles[f.hits[i].prim].material];
       add = m.ambient * glm::vec3(0.2f) + glm::vec3(m.emissive_r, m.emissive_g, m.emissive_b);
+      coverage = gpu::ray_bounce(f.rays[i]) == 0u ? 1.0f : 0.0f;
     }
-    const bool bad = o.film[f.rays[i].pixel] != noise + glm::vec4(add, 0.0f);
+    const bool bad = o.film[f.rays[i].pixel] != noise + glm::vec4(add, coverage);
     if (bad && wrong < 3)
       ADD_FAILURE() << "pixel " << i << (f.hits[i].prim == gpu::RAIO_NO_HIT ? " (miss)" : " (hit)") << ": "
                     << o.film[i].x - noise.x << " " << o.film[i].y - noise.y << " " << o.film[i].z - noise.z

@@ -214,38 +214,46 @@ TEST(ImageFormats, ExrFloatIsExactAndHalfRoundsToNearest) {
   for (std::size_t i = 0; i < r.image.size(); ++i) {
     gpu::AovItem a{};
     a.depth = 1000.0f + float(i) * 0.001f;  // not representable in half
+    a.z = 900.0f + float(i) * 0.003f;
+    a.alpha = float(i % 5) * 0.25f;
     a.primid = std::uint32_t(i * 37 + 3000);  // beyond half's exact integers
     a.normal = {r.image[i].y, -r.image[i].x, 0.5f};
     a.albedo = r.image[i] * 0.5f;
     r.aov.push_back(a);
   }
-  const std::vector<std::string> aovs = {"depth", "normal", "albedo", "primid"};
+  const std::vector<std::string> aovs = {"depth", "z", "normal", "albedo", "primid"};
   for (const char* type : {"float", "half"}) {
     const bool half = std::string(type) == "half";
     const fs::path p = dir / (std::string(type) + ".exr");
     OutputOptions o;
     if (half) o.exr_type = "half";
+    o.alpha = true;
     write_image(p, r, aovs, 0, 0, o);
     const Read got = read_back(p);
-    ASSERT_EQ(got.spec.nchannels, 11);
+    ASSERT_EQ(got.spec.nchannels, 13);
     const auto& names = got.spec.channelnames;
     auto idx = [&](const char* n) { return std::size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
     EXPECT_EQ(got.spec.channelformat(int(idx("R"))), half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
     EXPECT_EQ(got.spec.channelformat(int(idx("albedo.G"))), half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
     EXPECT_EQ(got.spec.channelformat(int(idx("N.Z"))), half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(got.spec.channelformat(int(idx("A"))), half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(got.spec.alpha_channel, int(idx("A")));
+    EXPECT_EQ(got.spec.channelformat(int(idx("depth"))), OIIO::TypeDesc::FLOAT);
     EXPECT_EQ(got.spec.channelformat(int(idx("Z"))), OIIO::TypeDesc::FLOAT);
     EXPECT_EQ(got.spec.channelformat(int(idx("primid"))), OIIO::TypeDesc::FLOAT);
     EXPECT_EQ(got.spec.get_string_attribute("oiio:ColorSpace"), "Linear");
     auto want = [&](float v) { return half ? to_half(v) : v; };
     std::size_t wrong = 0;
     for (std::size_t i = 0; i < r.image.size(); ++i) {
-      const float* px = &got.px[i * 11];
+      const float* px = &got.px[i * 13];
       for (int k = 0; k < 3; ++k) {
         wrong += px[idx("R") + std::size_t(k)] != want(r.image[i][k]);
         wrong += px[idx("albedo.R") + std::size_t(k)] != want(r.aov[i].albedo[k]);
       }
       wrong += px[idx("N.X")] != want(r.aov[i].normal.x);
-      wrong += px[idx("Z")] != r.aov[i].depth;
+      wrong += px[idx("A")] != r.aov[i].alpha;  // quarters: exact in half
+      wrong += px[idx("depth")] != r.aov[i].depth;
+      wrong += px[idx("Z")] != r.aov[i].z;
       wrong += px[idx("primid")] != float(r.aov[i].primid);
     }
     EXPECT_EQ(wrong, 0u) << p;
@@ -414,6 +422,8 @@ TEST(ImageFormatsCli, ImpossibleCombinationsAreRefusedBeforeRendering) {
       {"--bit-depth 32", "x.png", "--bit-depth"},   {"--exr-type half", "x.png", "--exr-type"},
       {"--exr-type float", "x.tif", "--exr-type"},  {"--exr-type half", "x.hdr", "--exr-type"},
       {"--aov depth", "x.tif", "--aov"},            {"--aov normal,albedo", "x.hdr", "--aov"},
+      {"--aov z", "x.png", "--aov"},                {"--alpha", "x.jpg", "--alpha"},
+      {"--alpha", "x.tif", "--alpha"},              {"--alpha", "x.hdr", "--alpha"},
       {"", "x.xyz", "format"},                      {"", "x.iff", "cannot hold"},
       {"", "x.pgm", ".ppm"},                        {"", "noextension", "extension"}};
   for (const Case& c : cases) {
@@ -496,9 +506,54 @@ TEST(ImageFormatsCli, DisplayFormatsGetTheDisplayTransformLinearOnesDoNot) {
   fs::remove_all(dir);
 }
 
+// --alpha: EXR's A is the coverage with the colour as rendered (premultiplied: the default
+// background is black); PNG's alpha is the same coverage in 8 bits and its colour the
+// unassociated one, the radiance divided by the coverage before sRGB encoding.
+TEST(ImageFormatsCli, AlphaIsTheCoverageInPngAndExr) {
+  const auto dir = test::temp_dir("formats-cli-alpha");
+  const std::string base = "render paper:f9 --width 48 --height 32 --spp 4 --backend cpu -q --alpha ";
+  const auto png = test::run_raio(base + "-o " + (dir / "a.png").string());
+  const auto exr = test::run_raio(base + "--aov primid -o " + (dir / "a.exr").string());
+  ASSERT_EQ(png.exit_code, 0) << png.out;
+  ASSERT_EQ(exr.exit_code, 0) << exr.out;
+  const Read e = read_back(dir / "a.exr");
+  // The PNG's codes as stored: OpenImageIO premultiplies PNG colour on reading unless asked not to.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open((dir / "a.png").string(), &config);
+  ASSERT_TRUE(in);
+  ASSERT_EQ(in->spec().nchannels, 4);
+  EXPECT_EQ(in->spec().alpha_channel, 3);
+  std::vector<unsigned char> codes(std::size_t(48 * 32 * 4));
+  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, codes.data()));
+  in.reset();
+  const auto& names = e.spec.channelnames;
+  auto idx = [&](const char* n) { return std::size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
+  ASSERT_LT(idx("A"), names.size());
+  const std::size_t ne = std::size_t(e.spec.nchannels);
+  std::size_t partial = 0, wrong_alpha = 0, wrong_colour = 0, wrong_coverage = 0;
+  for (std::size_t i = 0; i < std::size_t(48 * 32); ++i) {
+    const float a = e.px[i * ne + idx("A")];
+    // Four samples: the coverage is a whole number of quarters; a pixel whose sample 0 hit
+    // has at least one.
+    wrong_coverage += a * 4.0f != std::floor(a * 4.0f) || (e.px[i * ne + idx("primid")] >= 0.0f && a == 0.0f);
+    partial += a > 0.0f && a < 1.0f;
+    wrong_alpha += codes[i * 4 + 3] != std::lround(a * 255.0f);
+    if (a > 0.0f)
+      for (int k = 0; k < 3; ++k)
+        wrong_colour += codes[i * 4 + std::size_t(k)] != linear_to_srgb8(e.px[i * ne + idx("R") + std::size_t(k)] / a);
+  }
+  EXPECT_EQ(wrong_coverage, 0u);
+  EXPECT_GT(partial, 0u) << "edges cross some pixels";
+  EXPECT_EQ(wrong_alpha, 0u);
+  EXPECT_EQ(wrong_colour, 0u);
+  fs::remove_all(dir);
+}
+
 TEST(ImageFormatsCli, HelpDocumentsTheFormats) {
   const auto r = test::run_raio("render --help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* want : {"--bit-depth", "--exr-type", ".jpg", ".tif", ".hdr", ".exr", "sRGB", "linear", "half"})
+  for (const char* want : {"--bit-depth", "--exr-type", ".jpg", ".tif", ".hdr", ".exr", "sRGB", "linear", "half",
+                           "--alpha", "camera-space depth"})
     EXPECT_NE(r.out.find(want), std::string::npos) << want;
 }

@@ -54,7 +54,7 @@ RenderSettings square(std::uint32_t n) {
 
 TEST(MaterialInputs, VertexColoursMultiplyBaseColour) {
   // One triangle, COLOR_0 red/green/blue, float VEC3 and normalized UNSIGNED_BYTE VEC4; the
-  // albedo at a pixel is its barycentrics (base colour 1, not metallic).
+  // diffuse albedo at a pixel is its barycentrics (base colour 1, not metallic).
   for (bool bytes : {false, true}) {
     SCOPED_TRACE(bytes ? "unorm8 vec4" : "float vec3");
     GltfWriter w;
@@ -82,7 +82,9 @@ TEST(MaterialInputs, VertexColoursMultiplyBaseColour) {
           ++hits;
           const double px = -1 + (x + 0.5) / 16.0, py = 1 - (y + 0.5) / 16.0;
           const glm::dvec3 bary((-px - py) / 2.0, (px + 1) / 2.0, (py + 1) / 2.0);  // weights of v0, v1, v2
-          for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(a.albedo[c]) - bary[c]));
+          // The AOV's albedo is the whole reflectance: diffuse plus the dielectric lobe's 4 %.
+          for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(double(a.albedo[c]) - std::min(bary[c] + 0.04, 1.0)));
         }
       EXPECT_GT(hits, 400);
       EXPECT_LE(worst, 2e-6);

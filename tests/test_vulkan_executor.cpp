@@ -109,17 +109,18 @@ void reference_tile(const PreparedScene& ps, const FramePlanOptions& o, const Fr
         const RayItem& r = rays[i];
         const std::size_t px = r.pixel;  // the film index
         const HitItem h = trace_closest(scene, fp, r.origin, r.dir, r.tmax);
-        const bool want_aov = aov && b == 0 && fp.sample_index == 0;
+        const bool want_aov = aov && aov_pending(r);
         if (h.prim == RAIO_NO_HIT) {
-          if (want_aov) (*aov)[px] = aov_miss();
+          if (want_aov) aov_add_escape(scene, (*aov)[px], fp, cam, r);
           continue;  // its shadow slots stay empty (tmax = 0)
         }
         const SurfacePoint sp = surface_at(scene, fp, r, h);
-        film[px] += glm::vec4(shade_ambient(scene, fp, r, sp), 0.0f);
+        film[px] += glm::vec4(shade_ambient(scene, fp, r, sp), film_coverage(r));
         for (std::uint32_t l = 0; l < fp.light_count; ++l) shadows[i * fp.light_count + l] = shadow_item(scene, r, sp, l);
-        if (want_aov) (*aov)[px] = aov_item(scene, h, sp);
         RayItem m;
-        if (b < o.bounces && reflection_item(scene, fp, r, sp, m)) next.push_back(m);
+        const bool reflected = b < o.bounces && reflection_item(scene, fp, r, sp, m);
+        if (want_aov && aov_add_hit((*aov)[px], fp, cam, r, h, sp, reflected)) m.depth |= RAIO_DEPTH_AOV_PENDING;
+        if (reflected) next.push_back(m);
       }
       for (std::size_t i = 0; i < rays.size(); ++i)
         for (std::uint32_t l = 0; l < fp.light_count; ++l) {

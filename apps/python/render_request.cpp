@@ -20,7 +20,7 @@ void check_request(const RenderRequest& r) {
   const std::vector<std::string>& names = aov_names();
   for (const auto& a : r.aov)
     if (a != "alpha" && std::find(names.begin(), names.end(), a) == names.end())
-      throw UsageError("--aov", "unknown AOV '" + a + "' (" + aov_names_text() + ", alpha)");
+      throw UsageError("--aov", "unknown AOV '" + a + "' (" + aov_names_text() + ")");  // the CLI's words
   // The CLI's own check of --time-limit (render_command.cpp), word for word.
   if (!std::isfinite(r.time_limit) || r.time_limit < 0.0 || r.time_limit > 1e9)
     throw UsageError("--time-limit", "must be a number of seconds >= 0 (0: none)");

@@ -9,10 +9,12 @@ import OpenImageIO as oiio
 
 RAIO = os.environ.get("RAIO_EXE", "raio")
 SOURCE = os.environ.get("RAIO_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
-AOVS = ["depth", "normal", "albedo", "primid"]
+# The module's aov= names: the CLI's --aov names plus alpha, which the CLI writes with --alpha.
+AOVS = ["depth", "z", "normal", "albedo", "primid", "alpha"]
+CLI_AOV_ARGS = ["--aov", "depth,z,normal,albedo,primid", "--alpha"]
 # The EXR channels of each output (engine/image_io.cpp names them).
 CHANNELS = {"beauty": ["R", "G", "B"], "albedo": ["albedo.R", "albedo.G", "albedo.B"],
-            "normal": ["N.X", "N.Y", "N.Z"], "depth": ["Z"], "primid": ["primid"]}
+            "normal": ["N.X", "N.Y", "N.Z"], "depth": ["depth"], "z": ["Z"], "primid": ["primid"], "alpha": ["A"]}
 
 
 def cli(*args, timeout=300):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import raio
-from python_support import AOVS, SOURCE, assert_same_as_exr, box_textured, cli, read_exr
+from python_support import AOVS, CLI_AOV_ARGS, SOURCE, assert_same_as_exr, box_textured, cli, read_exr
 
 MIRROR_ROOM = os.path.join(SOURCE, "scenes", "mirror_room.gltf")
 SCENES = ["paper:f9", MIRROR_ROOM, pytest.param(box_textured(), marks=pytest.mark.skipif(
@@ -21,7 +21,7 @@ BACKENDS = ["cpu", "vulkan", "cpu,vulkan"]
 def cli_exr(tmp_path, spec, backend, *args):
     out = tmp_path / "cli.exr"
     extra = ["--validation"] if "vulkan" in backend else []
-    p = cli(spec, "--backend", backend, "--aov", ",".join(AOVS), "-q", *extra, *args, "-o", out)
+    p = cli(spec, "--backend", backend, *CLI_AOV_ARGS, "-q", *extra, *args, "-o", out)
     assert p.returncode == 0, p.stderr
     return read_exr(out)
 
@@ -49,7 +49,11 @@ def test_render_equals_cli_exr(tmp_path, loaded, spec, backend):
     # Something was rendered: lit pixels, hits and misses told apart where the scene has both.
     assert images["beauty"].max() > 0.0
     assert np.any(images["primid"] >= 0)
-    assert np.all(np.isinf(images["depth"]) == (images["primid"] == -1))
+    # Depth is the mean over the samples that hit: infinite only where none did (then sample 0,
+    # whose id primid is, missed too, and the coverage is 0).
+    assert not np.any(np.isinf(images["depth"]) & (images["primid"] >= 0))
+    assert np.all(np.isinf(images["depth"]) == (images["alpha"] == 0))
+    assert np.all(np.isinf(images["z"]) == np.isinf(images["depth"]))
     # The stats are raio render --stats's record of this render.
     assert stats["width"] == 40 and stats["height"] == 30 and stats["spp"] == 3 and stats["spp_reached"] == 3
     assert sorted(d["backend"] for d in stats["devices"]) == sorted(backend.split(","))
