@@ -11,9 +11,11 @@
 #include <memory>
 
 #include "cpu/cpu_backend.h"
+#include "engine/gltf_loader.h"
 #include "engine/renderer.h"
 #include "engine/vulkan/vulkan_backend.h"
 #include "scenes/scene_source.h"
+#include "support/gltf_writer.h"
 #include "support/render_helpers.h"
 
 namespace raio {
@@ -98,6 +100,46 @@ TEST(Aov, AlphaIsTheCoverageAndIgnoresTheBackground) {
       for (std::size_t i = 0; i < r.aov.size(); ++i) ASSERT_EQ(r.aov[i].alpha, first.aov[i].alpha);
     }
   }
+}
+
+// An alpha-masked cut-out is a miss: a card whose COLOR_0 alpha falls from 1 at x = -1 to 0 at
+// x = 1 (cutoff 0.5) covers only its left half; nothing lies behind it.
+TEST(Aov, AlphaMaskedCutOutsAreMisses) {
+  Devices d;
+  using nlohmann::json;
+  test::GltfWriter w;
+  const int pos = w.add_vec3({{-1, -0.5f, 0}, {1, -0.5f, 0}, {1, 0.5f, 0}, {-1, 0.5f, 0}});
+  const std::vector<float> colors = {1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 1};
+  json card = test::GltfWriter::primitive(pos, 4, w.add_indices({0, 1, 2, 0, 2, 3}, test::kUByte));
+  card["attributes"]["COLOR_0"] =
+      w.add_accessor(w.add_view(colors.data(), colors.size() * sizeof(float)), test::kFloat, 4, "VEC4");
+  card["material"] = w.add_material({{"pbrMetallicRoughness", {{"metallicFactor", 0.0}}},
+                                     {"alphaMode", "MASK"},
+                                     {"alphaCutoff", 0.5},
+                                     {"doubleSided", true}});
+  w.add_node({{"mesh", w.add_mesh(json::array({card}))}});
+  w.add_node({{"camera", w.add_camera({{"type", "orthographic"},
+                                       {"orthographic", {{"xmag", 2.0}, {"ymag", 2.0}, {"znear", 0.1}, {"zfar", 100.0}}}})},
+              {"translation", {0, 0, 5}}});
+  const Scene scene = load_gltf_text(w.gltf_text(), "cut-out card", {});
+  RenderSettings rs = settings(32, 32, 1);
+  rs.background = glm::vec3(0.3f);
+  std::vector<RenderResult> results;
+  for (Backend* b : d.both()) {
+    const RenderResult r = test::render_with(scene, *b, rs);
+    std::size_t covered = 0;
+    for (std::uint32_t y = 0; y < 32; ++y)
+      for (std::uint32_t x = 0; x < 32; ++x) {
+        const double px = -2 + 4 * (x + 0.5) / 32, py = 2 - 4 * (y + 0.5) / 32;
+        const bool on_card = std::abs(px) < 1 && std::abs(py) < 0.5;
+        const gpu::AovItem& a = r.aov[y * 32 + x];
+        EXPECT_EQ(a.alpha, on_card && px < 0 ? 1.0f : 0.0f) << b->name() << " " << x << "," << y;
+        covered += a.alpha == 1.0f;
+      }
+    EXPECT_EQ(covered, 8u * 8u) << "the card's opaque half: 8 columns by 8 rows";
+    results.push_back(r);
+  }
+  expect_same_bits(results[0], results[1]);
 }
 
 // Samples [first, first + n) of the whole image on one device, straight from its film: the

@@ -42,6 +42,7 @@ RenderResult random_image(std::uint32_t w, std::uint32_t h, std::uint32_t seed) 
     r.image.push_back({u(gen), u(gen), u(gen)});
     gpu::AovItem a{};
     a.depth = u(gen);
+    a.z = u(gen);
     a.primid = i % 7 == 0 ? gpu::RAIO_NO_HIT : std::uint32_t(i);
     a.normal = {u(gen), u(gen), u(gen)};
     a.albedo = {u(gen), u(gen), u(gen)};
@@ -61,7 +62,7 @@ std::vector<float> read_all(const fs::path& p, int& channels) {
   return px;
 }
 
-const std::vector<std::string> kAllAovs = {"depth", "normal", "albedo", "primid"};
+const std::vector<std::string> kAllAovs = {"depth", "z", "normal", "albedo", "primid"};
 
 }  // namespace
 
@@ -96,7 +97,7 @@ TEST(ImageWriter, BandsInAnyChunksEqualTheWholeImage) {
     w.finish();
     int ca = 0, cb = 0;
     const std::vector<float> a = read_all(whole, ca), b = read_all(chunked, cb);
-    EXPECT_EQ(ca, std::string(c.ext) == ".exr" ? 11 : 3);
+    EXPECT_EQ(ca, std::string(c.ext) == ".exr" ? 12 : 3);
     EXPECT_EQ(ca, cb);
     ASSERT_EQ(a.size(), b.size());
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0) << ext;
@@ -104,17 +105,18 @@ TEST(ImageWriter, BandsInAnyChunksEqualTheWholeImage) {
   // Spot-check values against the input, independent of the writer (EXR is lossless float).
   int c = 0;
   const std::vector<float> px = read_all(dir / "whole.exr", c);
-  ASSERT_EQ(c, 11);
+  ASSERT_EQ(c, 12);
   auto in = OIIO::ImageInput::open((dir / "whole.exr").string());
   const auto names = in->spec().channelnames;
   const auto idx = [&](const char* n) { return std::size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
   for (std::size_t i : {std::size_t(0), std::size_t(7), std::size_t(123456), r.image.size() - 1}) {
-    EXPECT_EQ(px[i * 11 + idx("R")], r.image[i].x);
-    EXPECT_EQ(px[i * 11 + idx("B")], r.image[i].z);
-    EXPECT_EQ(px[i * 11 + idx("Z")], r.aov[i].depth);
-    EXPECT_EQ(px[i * 11 + idx("N.Y")], r.aov[i].normal.y);
-    EXPECT_EQ(px[i * 11 + idx("albedo.G")], r.aov[i].albedo.y);
-    EXPECT_EQ(px[i * 11 + idx("primid")], r.aov[i].primid == gpu::RAIO_NO_HIT ? -1.0f : float(i));
+    EXPECT_EQ(px[i * 12 + idx("R")], r.image[i].x);
+    EXPECT_EQ(px[i * 12 + idx("B")], r.image[i].z);
+    EXPECT_EQ(px[i * 12 + idx("depth")], r.aov[i].depth);
+    EXPECT_EQ(px[i * 12 + idx("Z")], r.aov[i].z);
+    EXPECT_EQ(px[i * 12 + idx("N.Y")], r.aov[i].normal.y);
+    EXPECT_EQ(px[i * 12 + idx("albedo.G")], r.aov[i].albedo.y);
+    EXPECT_EQ(px[i * 12 + idx("primid")], r.aov[i].primid == gpu::RAIO_NO_HIT ? -1.0f : float(i));
   }
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"chunked-16.tif", "chunked-half.exr", "chunked.exr", "chunked.png",
                                                     "whole-16.tif", "whole-half.exr", "whole.exr", "whole.png"}));

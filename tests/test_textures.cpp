@@ -108,6 +108,10 @@ RenderSettings square(std::uint32_t n) {
   return s;
 }
 
+// The albedo AOV of these not-metallic quads: the base colour plus the dielectric lobe's 4 %,
+// at most 1 (docs/aov.md).
+glm::dvec3 aov_albedo_of(const glm::dvec3& base) { return glm::min(base + glm::dvec3(0.04), glm::dvec3(1.0)); }
+
 // Renders on the CPU and on lavapipe; check(x, y, albedo) is run for both. Returns the CPU result.
 void expect_albedo(const Scene& scene, const RenderSettings& s,
                    const std::function<glm::dvec3(std::uint32_t, std::uint32_t)>& expected, double tol) {
@@ -120,7 +124,7 @@ void expect_albedo(const Scene& scene, const RenderSettings& s,
     for (std::uint32_t y = 0; y < s.height; ++y)
       for (std::uint32_t x = 0; x < s.width; ++x) {
         const glm::vec3 got = r.aov[std::size_t(y) * s.width + x].albedo;
-        const glm::dvec3 want = expected(x, y);
+        const glm::dvec3 want = aov_albedo_of(expected(x, y));
         for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(got[c]) - want[c]));
       }
     std::printf("%s: albedo max abs error %.3g over %ux%u pixels\n", b->name().c_str(), worst, s.width, s.height);
@@ -237,7 +241,7 @@ TEST(Textures, TextureTransformOffsetRotationScale) {
         const double fx = uv.x * t.w - std::floor(uv.x * t.w), fy = uv.y * t.h - std::floor(uv.y * t.h);
         if (fx < 1e-4 || fx > 1 - 1e-4 || fy < 1e-4 || fy > 1 - 1e-4) continue;
         ++checked;
-        const glm::dvec3 want = nearest(t, uv, kRepeat, kRepeat);
+        const glm::dvec3 want = aov_albedo_of(nearest(t, uv, kRepeat, kRepeat));
         const glm::vec3 got = r.aov[std::size_t(y) * s.width + x].albedo;
         wrong += std::abs(got.x - want.x) > 1e-6 || std::abs(got.y - want.y) > 1e-6 || std::abs(got.z - want.z) > 1e-6;
       }
