@@ -9,7 +9,7 @@ import pytest
 
 from farm_support import RAIO, assert_one_line_error, raio, read, run, same_bits, write_scene
 
-AOVS = "depth,normal,albedo,primid"
+AOVS = "depth,z,normal,albedo,primid"
 
 
 def render_pieces(tmp_path, scene, width, height, xs, ys, ext, extra):

@@ -14,7 +14,7 @@ import pytest
 
 from farm_support import FARM, RAIO, assert_one_line_error, farm, raio, read, same_bits, write_scene
 
-AOVS = "depth,normal,albedo,primid"
+AOVS = "depth,z,normal,albedo,primid"
 
 
 def farm_ok(cluster, *args):

@@ -80,7 +80,7 @@ def _add_common(p, frames):
         g.add_argument(name, dest="raio" + name.replace("-", "_"), metavar="FILE")
     g.add_argument("--threads", type=_int_at_least(0),
                    help="threads of each tile's raio (default: the worker host's cores over its task slots)")
-    g.add_argument("--aov", action="append", help="EXR channels depth,normal,albedo,primid")
+    g.add_argument("--aov", action="append", help="EXR channels depth,z,normal,albedo,primid (as raio render)")
     if not frames:
         g.add_argument("--camera", help="camera index in the file")
     g.add_argument("--crop", help="render only X0,Y0,X1,Y1 of the frame (EXR: as the data window)")

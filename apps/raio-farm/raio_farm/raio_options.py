@@ -31,7 +31,7 @@ REFUSED = {
 # raio's AOV names. raio checks them only against an output file, and the farm's preflight
 # names none (its raio renders nothing), so the farm checks them; tests/farm compares this
 # list with raio's own error message.
-AOVS = ("depth", "normal", "albedo", "primid")
+AOVS = ("depth", "z", "normal", "albedo", "primid")
 
 # Options of `raio render --help` that only the command-line parser itself has.
 HELP_ONLY = ("--help",)
