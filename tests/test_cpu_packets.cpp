@@ -120,6 +120,15 @@ std::size_t check_occluded(const PreparedScene& p, const std::vector<gpu::Shadow
   return blocked;
 }
 
+// The frame both terrain tests trace: 160x120 camera rays over a BVH.
+RenderJob terrain_job(const Scene& scene) {
+  RenderSettings s;
+  s.width = 160;
+  s.height = 120;
+  s.accel = Accel::bvh;
+  return make_render_job(scene, s);
+}
+
 // Camera rays of a job as the renderer makes them, and the renderer's shadow slots of their
 // hits (slot = ray * lights + light, empty slots included).
 void frame_rays(const RenderJob& job, std::vector<gpu::RayItem>& rays, std::vector<gpu::ShadowItem>& shadows) {
@@ -154,11 +163,7 @@ TEST(CpuPackets, StabilityCases) {
 
 TEST(CpuPackets, TwoLightTerrainSlots) {
   Scene scene = generate_scene("gen:terrain:20000");
-  RenderSettings s;
-  s.width = 160;
-  s.height = 120;
-  s.accel = Accel::bvh;
-  RenderJob job = make_render_job(scene, s);
+  RenderJob job = terrain_job(scene);
   std::vector<gpu::RayItem> rays;
   std::vector<gpu::ShadowItem> shadows;
   frame_rays(job, rays, shadows);
@@ -399,11 +404,7 @@ TEST(CpuPackets, SingleSidedMeshesFrontAndBack) {
 // glTF assets are: packets over culled triangles.
 TEST(CpuPackets, SingleSidedTerrainFrame) {
   Scene scene = with_flags(generate_scene("gen:terrain:20000"), gpu::RAIO_TRI_CULL_BACK, 1);
-  RenderSettings s;
-  s.width = 160;
-  s.height = 120;
-  s.accel = Accel::bvh;
-  RenderJob job = make_render_job(scene, s);
+  RenderJob job = terrain_job(scene);
   std::vector<gpu::RayItem> rays;
   std::vector<gpu::ShadowItem> shadows;
   frame_rays(job, rays, shadows);

@@ -201,14 +201,19 @@ def test_a_tile_that_keeps_failing_ends_in_one_line_and_no_image(cluster, tmp_pa
     assert os.listdir(out.parent) == []
 
 
-def test_a_flaky_worker_is_retried_elsewhere(cluster, tmp_path):
-    # Fails the first time it is started on this machine (mkdir is atomic), then works. One
-    # process per tile, so the failing start is a tile's (resident raio start in the warm-up:
-    # test_a_resident_that_fails_to_start_in_the_warm_up_is_started_again).
+def raio_failing_once(tmp_path):
+    """A raio that fails the first time it is started on this machine (mkdir is atomic), then
+    works; and the marker its first start leaves."""
     marker = tmp_path / "failed-once"
-    flaky = wrapper(tmp_path, "raio-flaky",
-                    'if [ "$1" != --version ] && mkdir %s 2>/dev/null; then echo "raio: error: flake" >&2; exit 1; fi\n'
-                    'exec %s "$@"\n' % (marker, RAIO))
+    return marker, wrapper(tmp_path, "raio-flaky",
+                           'if [ "$1" != --version ] && mkdir %s 2>/dev/null; then echo "raio: error: flake" >&2; exit 1; fi\n'
+                           'exec %s "$@"\n' % (marker, RAIO))
+
+
+def test_a_flaky_worker_is_retried_elsewhere(cluster, tmp_path):
+    # One process per tile, so the failing start is a tile's (resident raio start in the warm-up:
+    # test_a_resident_that_fails_to_start_in_the_warm_up_is_started_again).
+    marker, flaky = raio_failing_once(tmp_path)
     common = ["paper:f9", "--width", "50", "--height", "40", "--backend", "cpu"]
     raio(*common, "-o", tmp_path / "ref.png", "-q")
     farm_ok(cluster, "render", *common, "--tile", "25", "--process-per-tile", "--worker-raio", flaky,
@@ -311,10 +316,7 @@ def test_a_resident_killed_mid_tile_is_retried_and_the_frame_completes(cluster, 
 def test_a_resident_that_fails_to_start_in_the_warm_up_is_started_again(cluster, tmp_path):
     # The warm-up's resident fails on one worker (the first start on this machine); its
     # tiles start their own, and nothing is lost or retried.
-    marker = tmp_path / "failed-once"
-    flaky = wrapper(tmp_path, "raio-flaky",
-                    'if [ "$1" != --version ] && mkdir %s 2>/dev/null; then echo "raio: error: flake" >&2; exit 1; fi\n'
-                    'exec %s "$@"\n' % (marker, RAIO))
+    _, flaky = raio_failing_once(tmp_path)
     common = ["paper:f9", "--width", "50", "--height", "40", "--backend", "cpu"]
     raio(*common, "-o", tmp_path / "ref.png", "-q")
     cluster.wait_for_two()
