@@ -90,19 +90,7 @@ class CpuBackend final : public Backend {
 
   void load_scene(const PreparedScene& scene) override {
     scene_ = scene;
-    view_.triangles = scene_.triangles.data();
-    view_.nodes = scene_.nodes.empty() ? nullptr : scene_.nodes.data();
-    view_.normals = scene_.normals.empty() ? nullptr : scene_.normals.data();
-    view_.materials = scene_.materials.data();
-    view_.lights = scene_.lights.empty() ? nullptr : scene_.lights.data();
-    auto or_null = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
-    view_.texel_pool = or_null(scene_.textures.words);
-    view_.texture_refs = or_null(scene_.textures.refs);
-    view_.shading_materials = or_null(scene_.shading_materials);
-    view_.uvs = or_null(scene_.uvs);
-    view_.colors = or_null(scene_.colors);
-    view_.tangents = or_null(scene_.tangents);
-    view_.sky = scene_.sky;
+    view_ = scene_view(scene_);
     // Alpha cut-outs and single-sided triangles included: the wide kernels filter their hits as
     // the shared traversal does (cpu_accel_kernels.h).
     accel_ = build_cpu_accel(scene_);

@@ -13,6 +13,9 @@
 
 namespace raio::cpu {
 
+// The traversal's and shading's view of a prepared scene (absent arrays as null).
+gpu::SceneView scene_view(const PreparedScene& p);
+
 void intersect_batch(const gpu::SceneView& scene, const gpu::FrameParams& fp,
                      const gpu::RayItem* rays, gpu::HitItem* hits, std::size_t n);
 

@@ -34,22 +34,7 @@
 namespace raio {
 namespace {
 
-gpu::SceneView view_of(const PreparedScene& p) {
-  gpu::SceneView v;
-  v.triangles = p.triangles.data();
-  v.nodes = p.nodes.empty() ? nullptr : p.nodes.data();
-  v.normals = p.normals.empty() ? nullptr : p.normals.data();
-  v.materials = p.materials.data();
-  v.lights = p.lights.empty() ? nullptr : p.lights.data();
-  auto or_null = [](const auto& x) { return x.empty() ? nullptr : x.data(); };
-  v.texel_pool = or_null(p.textures.words);
-  v.texture_refs = or_null(p.textures.refs);
-  v.shading_materials = or_null(p.shading_materials);
-  v.uvs = or_null(p.uvs);
-  v.colors = or_null(p.colors);
-  v.tangents = or_null(p.tangents);
-  return v;
-}
+gpu::SceneView view_of(const PreparedScene& p) { return cpu::scene_view(p); }
 
 gpu::FrameParams params_of(const PreparedScene& p, std::uint32_t lights = 0) {
   gpu::FrameParams fp{};
@@ -221,18 +206,24 @@ TEST(CpuPackets, OddLanes) {
   for (std::size_t b : {1u, 9u, 31u}) check_occluded(p, sh, 0, "odd shadow lanes, small batches", b);
 }
 
+// n x n unit cells in the z = 0 plane, two triangles each, every triangle with these flags.
+std::vector<gpu::Triangle> lattice(int n, std::uint32_t flags) {
+  std::vector<gpu::Triangle> tris;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      glm::vec3 a(i, j, 0), b(i + 1, j, 0), c(i, j + 1, 0), d(i + 1, j + 1, 0);
+      tris.push_back(gpu::Triangle{a, 0, b, 0, d, flags});
+      tris.push_back(gpu::Triangle{a, 0, d, 0, c, flags});
+    }
+  return tris;
+}
+
 // A lattice mesh in the z = 0 plane with rays straight down through its vertices, edge
 // midpoints and cell centres, directions with every sign of zero in x and y: the sheared
 // vertex coordinates are exactly zero, where only the general form knows the sign.
 TEST(CpuPackets, RaysThroughLatticeVertices) {
-  std::vector<gpu::Triangle> tris;
   const int n = 24;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      glm::vec3 a(i, j, 0), b(i + 1, j, 0), c(i, j + 1, 0), d(i + 1, j + 1, 0);
-      tris.push_back(gpu::Triangle{a, 0, b, 0, d, 0});
-      tris.push_back(gpu::Triangle{a, 0, d, 0, c, 0});
-    }
+  std::vector<gpu::Triangle> tris = lattice(n, 0);
   Scene scene = test::scene_of(tris);
   PreparedScene p = prepare_scene(scene, Accel::bvh);
   std::vector<gpu::RayItem> rays;
@@ -425,14 +416,8 @@ TEST(CpuPackets, SingleSidedTerrainFrame) {
 // through vertices and edges hit, the same rays up from below are all culled, grazing rays at
 // about 1e-3 to the plane from either side.
 TEST(CpuPackets, SingleSidedLatticeEdgesVerticesGrazing) {
-  std::vector<gpu::Triangle> tris;
   const int n = 24;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      glm::vec3 a(i, j, 0), b(i + 1, j, 0), c(i, j + 1, 0), d(i + 1, j + 1, 0);
-      tris.push_back(gpu::Triangle{a, 0, b, 0, d, gpu::RAIO_TRI_CULL_BACK});
-      tris.push_back(gpu::Triangle{a, 0, d, 0, c, gpu::RAIO_TRI_CULL_BACK});
-    }
+  std::vector<gpu::Triangle> tris = lattice(n, gpu::RAIO_TRI_CULL_BACK);
   const PreparedScene p = prepare_scene(test::scene_of(tris), Accel::bvh);
   ASSERT_TRUE(p.hit_filter);
   std::vector<gpu::RayItem> down, up, grazing;
